@@ -40,6 +40,16 @@ pub enum Error {
     /// A run log could not be written.
     #[error("{path}: cannot write the run log: {message}")]
     Log { path: PathBuf, message: String },
+    /// A plot or a results file could not be written.
+    #[error("{path}: cannot write {what}: {message}")]
+    Output {
+        path: PathBuf,
+        what: &'static str,
+        message: String,
+    },
+    /// `--check-limits`: a run exceeded a joint's URDF rating (or a sweep run failed).
+    #[error("{count} joint rating(s) exceeded or run(s) failed (--check-limits); see the report")]
+    LimitsExceeded { count: usize },
     /// The run was interrupted (Ctrl-C).
     #[error("interrupted at t = {time} s")]
     Interrupted { time: f64 },

@@ -22,6 +22,8 @@ pub mod scenario;
 pub mod scenario_file;
 pub mod seed;
 pub mod sim;
+pub mod sizing;
+pub mod sweep;
 pub mod table;
 mod urdf_check;
 pub mod wrench;

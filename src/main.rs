@@ -59,7 +59,7 @@ enum Command {
         /// Do not write a log.
         #[arg(long, conflicts_with_all = ["out", "log_hz"])]
         no_log: bool,
-        /// Write plots (SVG) of every joint's effort and constraint components into DIR.
+        /// Write plots (SVG and PNG) of every joint's effort and constraint components into DIR.
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
         /// A folder to look for package:// meshes in (repeatable).
@@ -69,6 +69,38 @@ enum Command {
         /// instead of refusing the file.
         #[arg(long)]
         allow_nonphysical_inertia: bool,
+        /// Exit with a failure status if any joint exceeds its URDF <limit effort> or
+        /// <limit velocity> (the sizing report says which and by how much).
+        #[arg(long)]
+        check_limits: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Run a scenario over a grid of parameters (payloads, time scales, load magnitudes, link
+    /// masses and lengths) in parallel, and write one row per run with its sizing report.
+    Sweep {
+        /// A sweep file (TOML), e.g. robots/three_member_sweep.toml.
+        file: PathBuf,
+        /// The CSV file to write (default: the sweep file's `out`, else SWEEP.csv beside it in
+        /// the working directory). A JSON file with the same rows is written next to it.
+        #[arg(long, value_name = "FILE.csv")]
+        out: Option<PathBuf>,
+        /// Also write each run's MCAP log into DIR (run_0000.mcap, ...).
+        #[arg(long, value_name = "DIR")]
+        mcap_dir: Option<PathBuf>,
+        /// Write the sweep's summary plots (SVG and PNG) into DIR.
+        #[arg(long, value_name = "DIR")]
+        plot: Option<PathBuf>,
+        /// Number of worker threads (default: one per core; 1 runs serially).
+        #[arg(long, short = 'j')]
+        jobs: Option<usize>,
+        /// Exit with a failure status if any run failed or exceeded a joint rating.
+        #[arg(long)]
+        check_limits: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Summarise a run file: channels, schemas, message counts, time range, scenario metadata.
     Inspect {
@@ -92,6 +124,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             no_log,
             package_path,
             plot,
+            check_limits,
+            quiet,
         } => {
             // The model and scenario: a scenario file, the built-in one, or a URDF held still.
             let (model, mut scenario, file_times, file_log, mut packages) =
@@ -141,14 +175,19 @@ fn run(cli: Cli) -> Result<(), Error> {
                 // Ctrl-C stops the run between two steps; the log is then finished.
                 let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
             }
+            let bar = Progress::new(quiet, "simulating");
+            let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
             let options = report::RunOptions {
                 at: &at,
                 log,
                 plot: plot.clone(),
                 interrupt: Some(&interrupted),
+                skip_reference: false,
+                progress: Some(&progress),
             };
-            let (report, summary) = match report::simulate_with(Arc::new(model), scenario, &options)
-            {
+            let result = report::simulate_with(Arc::new(model), scenario, &options);
+            bar.finish();
+            let (report, summary) = match result {
                 Ok(x) => x,
                 Err(e) => {
                     if let Some(p) = log_path.filter(|p| p.exists()) {
@@ -184,11 +223,125 @@ fn run(cli: Cli) -> Result<(), Error> {
                     s.messages
                 );
             }
+            let exceeded = report.sizing.exceeded();
+            for e in &exceeded {
+                eprintln!("kinetostat: rating exceeded: {e}");
+            }
+            if check_limits && !exceeded.is_empty() {
+                return Err(Error::LimitsExceeded {
+                    count: exceeded.len(),
+                });
+            }
+            Ok(())
+        }
+        Command::Sweep {
+            file,
+            out,
+            mcap_dir,
+            plot,
+            jobs,
+            check_limits,
+            quiet,
+        } => {
+            let sweep = kinetostat::sweep::SweepFile::read(&file)?;
+            let out = out.or_else(|| sweep.out.clone()).unwrap_or_else(|| {
+                PathBuf::from(format!(
+                    "{}.csv",
+                    file.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
+                ))
+            });
+            let bar = Progress::new(quiet, "sweeping");
+            let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
+            let options = kinetostat::sweep::SweepOptions {
+                jobs,
+                mcap_dir,
+                progress: Some(&progress),
+            };
+            let result = sweep.run(&options);
+            bar.finish();
+            let result = result?;
+            let json = out.with_extension("json");
+            result.write_csv(&out)?;
+            result.write_json(&json)?;
+            print!("{}", result.summary_table());
+            if let Some(dir) = &plot {
+                let files = result.write_plots(dir)?;
+                eprintln!(
+                    "kinetostat: {} plot files written to {}",
+                    files.len(),
+                    dir.display()
+                );
+            }
+            eprintln!(
+                "kinetostat: {} runs ({} failed) in {:.2} s on {} threads; wrote {} and {}",
+                result.rows.len(),
+                result.failed(),
+                result.elapsed_s,
+                result.threads,
+                out.display(),
+                json.display()
+            );
+            if check_limits && (result.failed() > 0 || result.exceeded() > 0) {
+                return Err(Error::LimitsExceeded {
+                    count: result.failed() + result.exceeded(),
+                });
+            }
             Ok(())
         }
         Command::Inspect { file } => {
             print!("{}", kinetostat::inspect::inspect(&file)?);
             Ok(())
+        }
+    }
+}
+
+/// A progress bar on stderr, shown only when stderr is a terminal, `--quiet` is not given and
+/// the work has lasted more than a second.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    start: std::time::Instant,
+    shown: std::sync::atomic::AtomicBool,
+}
+
+impl Progress {
+    fn new(quiet: bool, what: &'static str) -> Progress {
+        use std::io::IsTerminal;
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::with_draw_target(
+                None,
+                indicatif::ProgressDrawTarget::hidden(),
+            );
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} (eta {eta})",
+            ) {
+                b.set_style(style);
+            }
+            b.set_message(what);
+            b
+        });
+        Progress {
+            bar,
+            start: std::time::Instant::now(),
+            shown: AtomicBool::new(false),
+        }
+    }
+
+    fn update(&self, done: u64, total: u64) {
+        let Some(b) = &self.bar else { return };
+        if !self.shown.load(Ordering::Relaxed)
+            && self.start.elapsed().as_secs_f64() > 1.0
+            && done < total
+        {
+            b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.shown.store(true, Ordering::Relaxed);
+        }
+        b.set_length(total);
+        b.set_position(done);
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
         }
     }
 }

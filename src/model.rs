@@ -696,6 +696,17 @@ impl Model {
                 effort: l.effort,
                 velocity: l.velocity,
             })
+        } else if kind == JointKind::Continuous
+            && ((l.effort.is_finite() && l.effort > 0.0)
+                || (l.velocity.is_finite() && l.velocity > 0.0))
+        {
+            // A continuous joint has no position limits, but its actuator may have ratings.
+            Some(JointLimit {
+                lower: f64::NEG_INFINITY,
+                upper: f64::INFINITY,
+                effort: l.effort,
+                velocity: l.velocity,
+            })
         } else {
             None
         };

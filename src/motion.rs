@@ -146,6 +146,8 @@ pub struct TimeFunction {
     /// The function is `scale · base(t) + offset` (a `<mimic>` of another law).
     scale: f64,
     offset: f64,
+    /// The function is `base(t / time_scale)`: the same values, `time_scale` times slower.
+    time_scale: f64,
 }
 
 impl TimeFunction {
@@ -199,6 +201,7 @@ impl TimeFunction {
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
+                    time_scale: 1.0,
                 })
             }
             [v] if v == "t" => {
@@ -216,6 +219,7 @@ impl TimeFunction {
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
+                    time_scale: 1.0,
                 };
                 Ok(f)
             }
@@ -244,6 +248,7 @@ impl TimeFunction {
             table: None,
             scale: 1.0,
             offset: 0.0,
+            time_scale: 1.0,
         }
     }
 
@@ -257,6 +262,7 @@ impl TimeFunction {
             table: Some(std::sync::Arc::new(table)),
             scale: 1.0,
             offset: 0.0,
+            time_scale: 1.0,
         }
     }
 
@@ -266,6 +272,17 @@ impl TimeFunction {
         f.text = format!("{multiplier}*({}) + {offset}", self.text);
         f.offset = multiplier * self.offset + offset;
         f.scale = multiplier * self.scale;
+        f
+    }
+
+    /// `self(t / k)`: the same values reached `k` times later (k > 1 is slower), so the first
+    /// derivative is divided by k and the second by k².
+    pub fn time_scaled(&self, k: f64) -> TimeFunction {
+        let mut f = self.clone();
+        if !self.is_constant() {
+            f.text = format!("({}) at t/{k}", self.text);
+            f.time_scale = self.time_scale * k;
+        }
         f
     }
 
@@ -280,6 +297,14 @@ impl TimeFunction {
     }
 
     fn eval_k(&self, k: usize, t: f64) -> Result<f64> {
+        if self.time_scale != 1.0 {
+            let base = self.eval_base(k, t / self.time_scale)?;
+            return Ok(match k {
+                0 => self.scale * base + self.offset,
+                1 => self.scale * base / self.time_scale,
+                _ => self.scale * base / (self.time_scale * self.time_scale),
+            });
+        }
         let base = self.eval_base(k, t)?;
         Ok(if k == 0 {
             self.scale * base + self.offset

@@ -1,4 +1,4 @@
-//! Plots of a run (SVG, drawn with plotters): per actuated joint, its effort against time with
+//! Plots of a run (SVG and PNG, drawn with plotters): per actuated joint, its effort against time with
 //! the analytic curve where one exists; per joint, its constraint components.
 
 use crate::error::{Error, Result};
@@ -43,83 +43,150 @@ const COLORS: [RGBColor; 6] = [
 ];
 
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Log {
+    Error::Output {
         path: path.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
+        what: "the plot",
+        message: e.to_string(),
     }
 }
 
-/// One chart: `lines` of (label, values, dashed) against `t`.
-fn chart(
-    path: &Path,
+/// Makes the embedded DejaVu Sans the "sans-serif" of every chart (bitmap text needs a font file;
+/// the machine's fonts are not relied on).
+fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// A line of a chart.
+pub(crate) struct Line<'a> {
+    pub label: String,
+    /// x values (the chart's time axis unless it has its own).
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+    /// Drawn as markers (a reference curve, so the simulated line shows beneath it).
+    pub markers: bool,
+}
+
+/// Chart size in pixels (SVG and PNG alike): legible on a printed A4 page at full width.
+const SIZE: (u32, u32) = (1100, 640);
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
+    x_label: &str,
     y_label: &str,
-    t: &[f64],
-    lines: &[(String, &[f64], bool)],
-) -> Result<()> {
-    let root = SVGBackend::new(path, (900, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
-    let (t0, t1) = (
-        t.first().copied().unwrap_or(0.0),
-        t.last().copied().unwrap_or(1.0),
-    );
+    lines: &[Line],
+) -> std::result::Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut x0 = f64::INFINITY;
+    let mut x1 = f64::NEG_INFINITY;
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for (_, v, _) in lines {
-        for x in v.iter() {
-            lo = lo.min(*x);
-            hi = hi.max(*x);
+    for l in lines {
+        for (x, y) in l.x.iter().zip(l.y) {
+            if x.is_finite() && y.is_finite() {
+                x0 = x0.min(*x);
+                x1 = x1.max(*x);
+                lo = lo.min(*y);
+                hi = hi.max(*y);
+            }
         }
+    }
+    if !x0.is_finite() {
+        (x0, x1) = (0.0, 1.0);
     }
     if !lo.is_finite() || !hi.is_finite() {
         lo = -1.0;
         hi = 1.0;
     }
-    let pad = ((hi - lo).abs() * 0.08).max(1e-9);
+    let pad = ((hi - lo).abs() * 0.08).max(1e-9 * hi.abs().max(lo.abs()).max(1.0));
+    let xpad = if x1 > x0 {
+        0.0
+    } else {
+        0.5f64.max(x0.abs() * 0.1)
+    };
     let mut c = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(48)
-        .y_label_area_size(78)
-        .build_cartesian_2d(t0..t1.max(t0 + 1e-9), (lo - pad)..(hi + pad))
-        .map_err(|e| plot_err(path, e))?;
+        .caption(title, ("sans-serif", 26))
+        .margin(18)
+        .x_label_area_size(58)
+        .y_label_area_size(96)
+        .build_cartesian_2d((x0 - xpad)..(x1 + xpad), (lo - pad)..(hi + pad))
+        .map_err(e)?;
     c.configure_mesh()
-        .x_desc("time t (s)")
+        .x_desc(x_label)
         .y_desc(y_label)
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 19))
+        .axis_desc_style(("sans-serif", 22))
         .draw()
-        .map_err(|e| plot_err(path, e))?;
-    for (k, (label, v, dashed)) in lines.iter().enumerate() {
+        .map_err(e)?;
+    for (k, line) in lines.iter().enumerate() {
         let color = COLORS[k % COLORS.len()];
-        let pts = t.iter().copied().zip(v.iter().copied());
-        let series = if *dashed {
-            // The reference: drawn as markers so the simulated line shows beneath it.
-            let step = (t.len() / 60).max(1);
+        let pts = line.x.iter().copied().zip(line.y.iter().copied());
+        let series = if line.markers {
+            let step = (line.x.len() / 60).max(1);
             c.draw_series(
-                t.iter()
-                    .zip(v.iter())
-                    .step_by(step)
-                    .map(|(x, y)| Circle::new((*x, *y), 4, color.stroke_width(2))),
+                pts.step_by(step)
+                    .map(|(x, y)| Circle::new((x, y), 5, color.stroke_width(2))),
             )
-            .map_err(|e| plot_err(path, e))?
+            .map_err(e)?
         } else {
             c.draw_series(LineSeries::new(pts, color.stroke_width(3)))
-                .map_err(|e| plot_err(path, e))?
+                .map_err(e)?
         };
-        series.label(label.clone()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+        series.label(line.label.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
         });
     }
     c.configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 16))
+        .label_font(("sans-serif", 19))
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(|e| plot_err(path, e))?;
-    root.present().map_err(|e| plot_err(path, e))?;
+        .map_err(e)?;
+    root.present().map_err(e)?;
     Ok(())
+}
+
+/// One chart, written as `stem.svg` and `stem.png`; returns the two paths.
+pub(crate) fn chart(
+    stem: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    lines: &[Line],
+) -> Result<Vec<PathBuf>> {
+    register_fonts();
+    let svg = stem.with_extension("svg");
+    draw(
+        SVGBackend::new(&svg, SIZE).into_drawing_area(),
+        title,
+        x_label,
+        y_label,
+        lines,
+    )
+    .map_err(|e| plot_err(&svg, e))?;
+    let png = stem.with_extension("png");
+    draw(
+        BitMapBackend::new(&png, SIZE).into_drawing_area(),
+        title,
+        x_label,
+        y_label,
+        lines,
+    )
+    .map_err(|e| plot_err(&png, e))?;
+    Ok(vec![svg, png])
 }
 
 /// Writes the run's plots into `dir` and returns the files written.
@@ -136,29 +203,34 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             _ => ("torque (N·m)", "torque"),
         };
         if joint.kind != JointKind::Fixed {
-            let path = dir.join(format!("{}_effort.svg", joint.name));
-            let mut lines = vec![(
-                format!("{} simulated", joint.name),
-                &data.actuation[j][..],
-                false,
-            )];
+            let stem = dir.join(format!("{}_effort", joint.name));
+            let mut lines = vec![Line {
+                label: format!("{} simulated", joint.name),
+                x: &data.t,
+                y: &data.actuation[j],
+                markers: false,
+            }];
             if let Some(a) = &data.analytic[j] {
-                lines.push(("closed form".to_string(), &a[..], true));
+                lines.push(Line {
+                    label: "closed form".to_string(),
+                    x: &data.t,
+                    y: a,
+                    markers: true,
+                });
             }
-            chart(
-                &path,
+            files.extend(chart(
+                &stem,
                 &format!(
                     "{} ({}): {what} along the joint axis",
                     joint.name,
                     joint.kind.as_str()
                 ),
+                "time t (s)",
                 unit,
-                &data.t,
                 &lines,
-            )?;
-            files.push(path);
+            )?);
         }
-        let path = dir.join(format!("{}_constraint.svg", joint.name));
+        let stem = dir.join(format!("{}_constraint", joint.name));
         let names = [
             "Fx (N)",
             "Fy (N)",
@@ -167,17 +239,21 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             "My (N·m)",
             "Mz (N·m)",
         ];
-        let lines: Vec<(String, &[f64], bool)> = (0..6)
-            .map(|k| (names[k].to_string(), &data.constraint[j][k][..], false))
+        let lines: Vec<Line> = (0..6)
+            .map(|k| Line {
+                label: names[k].to_string(),
+                x: &data.t,
+                y: &data.constraint[j][k],
+                markers: false,
+            })
             .collect();
-        chart(
-            &path,
+        files.extend(chart(
+            &stem,
             &format!("{}: constraint force and moment (joint axes)", joint.name),
+            "time t (s)",
             "force (N) / moment (N·m)",
-            &data.t,
             &lines,
-        )?;
-        files.push(path);
+        )?);
     }
     Ok(files)
 }

@@ -6,6 +6,7 @@ use crate::model::Model;
 use crate::reference::{Reference, ReferenceKind};
 use crate::scenario::Scenario;
 use crate::sim::{Simulation, StepResult};
+use crate::sizing::{Sizing, SizingTracker};
 use crate::wrench::JointWrench;
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -116,8 +117,8 @@ pub struct RunReport {
     pub duration: f64,
     pub steps: usize,
     pub convention: &'static str,
-    /// What the simulation is compared with.
-    pub reference: ReferenceKind,
+    /// What the simulation is compared with (`None` when the run skipped the reference).
+    pub reference: Option<ReferenceKind>,
     pub times: Vec<TimeReport>,
     /// Max errors against the analytic solution over every step, where one exists.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -126,6 +127,9 @@ pub struct RunReport {
     pub m12_sign: Option<&'static str>,
     /// What the run did that a user should know (e.g. a motion outside the joint limits).
     pub warnings: Vec<String>,
+    /// Per joint: peaks, RMS, power, energy, bearing loads and the verdict against the URDF's
+    /// ratings (see [`crate::sizing`]).
+    pub sizing: Sizing,
 }
 
 /// Tracks the largest errors against a reference over a run.
@@ -267,6 +271,11 @@ pub struct RunOptions<'a> {
     /// Checked every step; when set, the run stops (the log is finished) with
     /// [`Error::Interrupted`].
     pub interrupt: Option<&'a std::sync::atomic::AtomicBool>,
+    /// Skip the analytic / Newton–Euler reference (no max-error columns, no `/analytic` and
+    /// `/error` channels): for sweeps, where only the sizing numbers are wanted.
+    pub skip_reference: bool,
+    /// Called with (steps done, total steps) about every thousand steps and at the end.
+    pub progress: Option<&'a dyn Fn(usize, usize)>,
 }
 
 /// What a finished log holds.
@@ -302,6 +311,8 @@ pub fn simulate_with(
     let mut reference = Reference::for_run(&model, &scenario);
     let seed_joints = reference.seed().map(|s| s.arm.joints);
     let mut tracker = ErrorTracker::new(&model);
+    let mut sizing = SizingTracker::new(&model);
+    let use_reference = !options.skip_reference;
     let mut times = Vec::new();
     let (dt, duration, n) = (scenario.dt, scenario.duration, scenario.num_steps());
     let gravity = scenario.gravity;
@@ -322,10 +333,13 @@ pub fn simulate_with(
                 model: &model,
                 scenario: sim.scenario(),
                 stride: crate::log::stride_for(dt, hz),
-                analytic: true,
+                analytic: use_reference,
                 package_paths: &lo.package_paths,
             };
-            Some(crate::log::RunLog::create(&setup, seed_joints.is_some())?)
+            Some(crate::log::RunLog::create(
+                &setup,
+                use_reference && seed_joints.is_some(),
+            )?)
         }
         None => None,
     };
@@ -333,7 +347,7 @@ pub fn simulate_with(
     let mut plot = options
         .plot
         .as_ref()
-        .map(|_| crate::plot::PlotData::new(&model, &all_joints));
+        .map(|_| crate::plot::PlotData::new(&model, if use_reference { &all_joints } else { &[] }));
     // About a thousand points a line: smooth to the eye, small files.
     let plot_stride = (n / 1000).max(1);
     let outcome = sim.run(|r| {
@@ -342,20 +356,26 @@ pub fn simulate_with(
                 return Err(Error::Interrupted { time: r.time });
             }
         }
-        reference.at(&model, &gravity, r)?;
-        let lagrange = reference
-            .lagrange()
-            .zip(seed_joints)
-            .map(|((m12, f23), sj)| (sj[1], sj[2], m12, f23));
-        let refw = reference.wrenches();
-        tracker.record(&r.wrenches, refw);
+        if let Some(p) = options.progress {
+            if r.step % 1024 == 0 || r.step == n {
+                p(r.step, n);
+            }
+        }
+        sizing.record(&model, r);
+        let (refw, lagrange) = if use_reference {
+            reference.at(&model, &gravity, r)?;
+            let lagrange = reference
+                .lagrange()
+                .zip(seed_joints)
+                .map(|((m12, f23), sj)| (sj[1], sj[2], m12, f23));
+            let refw = reference.wrenches();
+            tracker.record(&r.wrenches, refw);
+            (Some(refw), lagrange)
+        } else {
+            (None, None)
+        };
         if let Some(l) = log.as_mut() {
-            l.log(
-                r,
-                Some(refw),
-                lagrange.map(|(_, _, m, f)| (m, f)),
-                r.step == n,
-            )?;
+            l.log(r, refw, lagrange.map(|(_, _, m, f)| (m, f)), r.step == n)?;
         }
         if let Some(p) = plot
             .as_mut()
@@ -371,7 +391,7 @@ pub fn simulate_with(
                     p.constraint[j][k + 3].push(ct[k]);
                 }
             }
-            for (j, w) in refw.iter().enumerate() {
+            for (j, w) in refw.unwrap_or(&[]).iter().enumerate() {
                 let value = match lagrange {
                     Some((a, _, m12, _)) if a == j => m12,
                     Some((_, b, _, f23)) if b == j => f23,
@@ -387,7 +407,7 @@ pub fn simulate_with(
                 m12: Comparison::new(r.wrenches[a].actuation, m12),
                 f23: Comparison::new(r.wrenches[b].actuation, f23),
             });
-            let joints = joint_reports(&model, r, Some(refw), lagrange);
+            let joints = joint_reports(&model, r, refw, lagrange);
             times.push(TimeReport {
                 t: r.time,
                 joints,
@@ -428,10 +448,11 @@ pub fn simulate_with(
             steps: n,
             convention: CONVENTION,
             times,
-            reference: reference.kind(),
-            max_error: Some(tracker.errors().to_vec()),
-            m12_sign: seed_joints.map(|_| M12_SIGN_NOTE),
+            reference: use_reference.then(|| reference.kind()),
+            max_error: use_reference.then(|| tracker.errors().to_vec()),
+            m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
+            sizing: sizing.finish(&model),
         },
         summary,
     ))
@@ -521,7 +542,7 @@ impl RunReport {
                 s,
                 "\nlargest |simulated - reference| over all {} steps; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout):",
                 self.steps + 1,
-                self.reference.describe()
+                self.reference.map(|r| r.describe()).unwrap_or("none")
             );
             let width = errs
                 .iter()
@@ -551,6 +572,7 @@ impl RunReport {
                 );
             }
         }
+        let _ = writeln!(s, "\n{}", self.sizing.to_table().trim_end());
         if let Some(note) = self.m12_sign {
             let _ = writeln!(s, "\nsign of M12: {note}");
         }

@@ -1,0 +1,366 @@
+//! Actuator sizing: the numbers a joint's motor, gearbox and bearings are checked against, from
+//! every step of a run.
+//!
+//! Per joint, over every instant t = 0, dt, …, duration of the run:
+//! - the effort is the actuation of the joint's wrench (the torque or force the parent exerts
+//!   on the child along the joint axis, see [`crate::wrench`]); its peak |effort| and when it
+//!   occurs, and its RMS, sqrt(∫ effort² dt / duration);
+//! - the peak |velocity|;
+//! - the mechanical power P = effort · velocity (positive when the actuator drives the child
+//!   along the axis), its peak |P|, the energy moved through the joint ∫ |P| dt and the net work
+//!   ∫ P dt;
+//! - the bearing loads: the peak magnitude of the constraint force and of the constraint moment
+//!   (the wrench minus its actuation, joint axes).
+//!
+//! Integrals use the trapezoidal rule on the step samples (error O(dt²) for smooth efforts).
+//! Where the URDF gives `<limit effort=… velocity=…>` (positive and finite), each joint gets a
+//! verdict: the margin is (limit − peak) / limit, negative when the limit is exceeded.
+
+use crate::model::{JointKind, Model};
+use crate::sim::StepResult;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// A peak value and when it occurred.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Peak {
+    /// The largest magnitude.
+    pub value: f64,
+    /// The first time it occurred (s), to within rounding (see `record`).
+    pub time: f64,
+}
+
+impl Peak {
+    fn record(&mut self, magnitude: f64, t: f64) {
+        if magnitude > self.value {
+            // A plateau (a constant load, say) keeps its first time: rounding noise of a part in
+            // 10¹² does not move the peak's time. Near a smooth peak adjacent samples differ by
+            // far more (about (ω·dt)²), so the time there is exact to the step.
+            if magnitude > self.value * (1.0 + 1e-12) {
+                self.time = t;
+            }
+            self.value = magnitude;
+        }
+    }
+}
+
+/// A joint's peak against one of its URDF ratings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LimitCheck {
+    /// The rating from `<limit>` (N·m or N; rad/s or m/s).
+    pub limit: f64,
+    /// The run's peak magnitude.
+    pub peak: f64,
+    /// (limit − peak) / limit: the fraction of the rating left; negative when exceeded.
+    pub margin: f64,
+    /// peak ≤ limit.
+    pub pass: bool,
+}
+
+impl LimitCheck {
+    fn new(limit: f64, peak: f64) -> Option<LimitCheck> {
+        (limit.is_finite() && limit > 0.0).then(|| LimitCheck {
+            limit,
+            peak,
+            margin: (limit - peak) / limit,
+            pass: peak <= limit,
+        })
+    }
+}
+
+/// One joint's sizing numbers over a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointSizing {
+    pub name: String,
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// Unit of the effort: "N*m" (revolute, continuous), "N" (prismatic), "" (fixed).
+    pub effort_unit: &'static str,
+    /// Peak |effort| (N·m or N).
+    pub peak_effort: Peak,
+    /// RMS effort over the run (N·m or N).
+    pub rms_effort: f64,
+    /// Peak |velocity| (rad/s or m/s).
+    pub peak_velocity: Peak,
+    /// Peak |effort · velocity| (W).
+    pub peak_power: Peak,
+    /// ∫ |effort · velocity| dt (J): the energy moved through the joint in either direction.
+    pub energy: f64,
+    /// ∫ effort · velocity dt (J): the net work the actuator did on the child side.
+    pub net_work: f64,
+    /// Peak magnitude of the constraint force (N): the bearing's radial/axial load.
+    pub peak_constraint_force: Peak,
+    /// Peak magnitude of the constraint moment (N·m): the bearing's tilting moment.
+    pub peak_constraint_moment: Peak,
+    /// The peak |effort| against `<limit effort>`, where the URDF gives one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effort_limit: Option<LimitCheck>,
+    /// The peak |velocity| against `<limit velocity>`, where the URDF gives one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_limit: Option<LimitCheck>,
+}
+
+impl JointSizing {
+    /// False if a rating is given and exceeded.
+    pub fn pass(&self) -> bool {
+        self.effort_limit.is_none_or(|c| c.pass) && self.velocity_limit.is_none_or(|c| c.pass)
+    }
+
+    /// True if the joint has an effort or velocity rating.
+    pub fn has_rating(&self) -> bool {
+        self.effort_limit.is_some() || self.velocity_limit.is_some()
+    }
+}
+
+/// A whole run's sizing report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sizing {
+    /// The time span integrated over (s).
+    pub duration: f64,
+    pub joints: Vec<JointSizing>,
+}
+
+impl Sizing {
+    /// The joints whose ratings the run exceeds, with what was exceeded.
+    pub fn exceeded(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for j in &self.joints {
+            if let Some(c) = j.effort_limit.filter(|c| !c.pass) {
+                out.push(format!(
+                    "joint \"{}\": peak |effort| {:.6} {} at t = {} s exceeds <limit effort> {} (margin {:.1}%)",
+                    j.name,
+                    c.peak,
+                    j.effort_unit,
+                    j.peak_effort.time,
+                    c.limit,
+                    100.0 * c.margin
+                ));
+            }
+            if let Some(c) = j.velocity_limit.filter(|c| !c.pass) {
+                let unit = if j.effort_unit == "N" { "m/s" } else { "rad/s" };
+                out.push(format!(
+                    "joint \"{}\": peak |velocity| {:.6} {unit} at t = {} s exceeds <limit velocity> {} (margin {:.1}%)",
+                    j.name,
+                    c.peak,
+                    j.peak_velocity.time,
+                    c.limit,
+                    100.0 * c.margin
+                ));
+            }
+        }
+        out
+    }
+
+    /// The report as a table for a terminal.
+    pub fn to_table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "sizing over the run (0 to {} s; effort = actuation along the joint axis, power = effort * velocity):",
+            self.duration
+        );
+        let width = self
+            .joints
+            .iter()
+            .map(|j| j.name.len())
+            .max()
+            .unwrap_or(5)
+            .max(5);
+        let _ = writeln!(
+            s,
+            "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12} {:>12}  {}",
+            "joint",
+            "peak|effort|",
+            "at t (s)",
+            "RMS effort",
+            "peak|vel|",
+            "peak|P| W",
+            "energy J",
+            "net work J",
+            "bearing F N",
+            "bearing M Nm",
+            "rating"
+        );
+        for j in &self.joints {
+            let verdict = if !j.has_rating() {
+                if j.kind == "fixed" {
+                    "-".to_string()
+                } else {
+                    "no <limit effort/velocity>".to_string()
+                }
+            } else {
+                let mut parts = Vec::new();
+                if let Some(c) = j.effort_limit {
+                    parts.push(format!(
+                        "effort {} {} ({:+.1}%)",
+                        if c.pass { "PASS" } else { "FAIL" },
+                        c.limit,
+                        100.0 * c.margin
+                    ));
+                }
+                if let Some(c) = j.velocity_limit {
+                    parts.push(format!(
+                        "velocity {} {} ({:+.1}%)",
+                        if c.pass { "PASS" } else { "FAIL" },
+                        c.limit,
+                        100.0 * c.margin
+                    ));
+                }
+                parts.join(", ")
+            };
+            if j.kind == "fixed" {
+                let _ = writeln!(
+                    s,
+                    "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12.6} {:>12.6}  {}",
+                    j.name,
+                    "-",
+                    "",
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    "-",
+                    j.peak_constraint_force.value,
+                    j.peak_constraint_moment.value,
+                    verdict
+                );
+            } else {
+                let _ = writeln!(
+                    s,
+                    "  {:<width$} {:>12.6} {:>9.4} {:>12.6} {:>12.6} {:>11.5} {:>11.5} {:>11.5} {:>12.6} {:>12.6}  {}",
+                    j.name,
+                    j.peak_effort.value,
+                    j.peak_effort.time,
+                    j.rms_effort,
+                    j.peak_velocity.value,
+                    j.peak_power.value,
+                    j.energy,
+                    j.net_work,
+                    j.peak_constraint_force.value,
+                    j.peak_constraint_moment.value,
+                    verdict
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "  (effort in N*m for revolute joints and N for prismatic ones; velocity in rad/s or m/s)"
+        );
+        s
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+struct Acc {
+    peak_effort: Peak,
+    sq: f64,
+    peak_velocity: Peak,
+    peak_power: Peak,
+    energy: f64,
+    work: f64,
+    peak_cf: Peak,
+    peak_cm: Peak,
+    /// Previous sample: (t, effort², |P|, P).
+    prev: Option<(f64, f64, f64, f64)>,
+}
+
+/// Accumulates the sizing numbers step by step.
+#[derive(Clone, Debug)]
+pub struct SizingTracker {
+    acc: Vec<Acc>,
+    t0: Option<f64>,
+    t1: f64,
+}
+
+impl SizingTracker {
+    /// A tracker for the joints of `model`.
+    pub fn new(model: &Model) -> Self {
+        SizingTracker {
+            acc: vec![Acc::default(); model.joints.len()],
+            t0: None,
+            t1: 0.0,
+        }
+    }
+
+    /// Records one instant (call for every instant of the run, in time order).
+    pub fn record(&mut self, model: &Model, r: &StepResult) {
+        let t = r.time;
+        self.t0.get_or_insert(t);
+        self.t1 = t;
+        for (j, joint) in model.joints.iter().enumerate() {
+            let a = &mut self.acc[j];
+            let w = &r.wrenches[j];
+            let (cf, cm) = w.constraint(joint.kind, &joint.axis);
+            a.peak_cf.record(cf.norm(), t);
+            a.peak_cm.record(cm.norm(), t);
+            if joint.kind == JointKind::Fixed {
+                continue;
+            }
+            let e = w.actuation;
+            let v = r.joints[j].velocity;
+            let p = e * v;
+            a.peak_effort.record(e.abs(), t);
+            a.peak_velocity.record(v.abs(), t);
+            a.peak_power.record(p.abs(), t);
+            let (e2, pa) = (e * e, p.abs());
+            if let Some((tp, e2p, pap, pp)) = a.prev {
+                let h = 0.5 * (t - tp);
+                a.sq += h * (e2 + e2p);
+                a.work += h * (p + pp);
+                // |P| is integrated exactly across a sign change of a linear interpolant, so
+                // the energy does not depend on where the zero falls between two samples.
+                a.energy += if p * pp < 0.0 {
+                    h * (pa * pa + pap * pap) / (pa + pap)
+                } else {
+                    h * (pa + pap)
+                };
+            }
+            a.prev = Some((t, e2, pa, p));
+        }
+    }
+
+    /// The sizing report of the instants recorded so far.
+    pub fn finish(&self, model: &Model) -> Sizing {
+        let duration = self.t1 - self.t0.unwrap_or(self.t1);
+        let joints = model
+            .joints
+            .iter()
+            .zip(&self.acc)
+            .map(|(joint, a)| {
+                let fixed = joint.kind == JointKind::Fixed;
+                let rms = if duration > 0.0 {
+                    (a.sq / duration).sqrt()
+                } else {
+                    a.peak_effort.value
+                };
+                let (effort_limit, velocity_limit) = match (&joint.limit, fixed) {
+                    (Some(l), false) => (
+                        LimitCheck::new(l.effort, a.peak_effort.value),
+                        LimitCheck::new(l.velocity, a.peak_velocity.value),
+                    ),
+                    _ => (None, None),
+                };
+                JointSizing {
+                    name: joint.name.clone(),
+                    kind: joint.kind.as_str(),
+                    effort_unit: match joint.kind {
+                        JointKind::Fixed => "",
+                        JointKind::Prismatic => "N",
+                        _ => "N*m",
+                    },
+                    peak_effort: a.peak_effort,
+                    rms_effort: rms,
+                    peak_velocity: a.peak_velocity,
+                    peak_power: a.peak_power,
+                    energy: a.energy,
+                    net_work: a.work,
+                    peak_constraint_force: a.peak_cf,
+                    peak_constraint_moment: a.peak_cm,
+                    effort_limit,
+                    velocity_limit,
+                }
+            })
+            .collect();
+        Sizing { duration, joints }
+    }
+}

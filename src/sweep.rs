@@ -1,0 +1,952 @@
+//! Sweeps: one base scenario run over a full grid of parameters, in parallel, one row of sizing
+//! numbers per run.
+//!
+//! ```toml
+//! scenario = "three_member.toml"       # the base scenario, relative to this file
+//! out = "three_member_sweep.csv"       # results (default: SWEEP.csv in the working directory)
+//! check_reference = false              # also compare every run with its reference (slower)
+//!
+//! [[vary]]
+//! parameter = "payload"                # a point mass added to a link
+//! link = "member3"
+//! point = [-0.35, 0.0, 0.0]            # in the link frame, m
+//! values = [0.0, 0.5, 1.0]             # kg
+//!
+//! [[vary]]
+//! parameter = "time_scale"             # every law runs k times slower: q(t / k), duration k·T
+//! from = 0.8                           # a range: `steps` values from `from` to `to`
+//! to = 1.2
+//! steps = 3
+//!
+//! # parameter = "load_scale"           # multiply a load's force and torque (load = 1-based
+//! #                                    # index of [[loads]]; all loads if omitted)
+//! # parameter = "link_mass"            # set a link's mass (kg); its inertia scales with it
+//! # parameter = "joint_offset"         # a link's length: set one component (axis = "x", "y"
+//! #                                    # or "z") of a joint's <origin xyz> (m)
+//! ```
+//!
+//! The grid is the full Cartesian product, the first `[[vary]]` varying slowest. Each run is
+//! independent and deterministic, so a parallel sweep gives the same rows as a serial one. A run
+//! that fails (a bad parameter value, a diverging step, a motion outside the limits under
+//! `limits = "error"`) is a row with its error; the others are unaffected.
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::report::{LogOptions, RunOptions, simulate_with};
+use crate::scenario::{Drive, Scenario};
+use crate::scenario_file::ScenarioFile;
+use crate::sizing::{JointSizing, Sizing};
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct VarySpec {
+    parameter: String,
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    link: Option<String>,
+    #[serde(default)]
+    joint: Option<String>,
+    #[serde(default)]
+    load: Option<usize>,
+    #[serde(default)]
+    point: Option<[f64; 3]>,
+    #[serde(default)]
+    axis: Option<String>,
+    #[serde(default)]
+    values: Option<Vec<f64>>,
+    #[serde(default)]
+    from: Option<f64>,
+    #[serde(default)]
+    to: Option<f64>,
+    #[serde(default)]
+    steps: Option<usize>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct SweepSpec {
+    scenario: String,
+    #[serde(default)]
+    out: Option<PathBuf>,
+    #[serde(default)]
+    check_reference: Option<bool>,
+    #[serde(default)]
+    vary: Vec<VarySpec>,
+}
+
+/// What one swept parameter changes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Parameter {
+    /// A point mass (kg) at `point` (link frame) added to `link`.
+    Payload { link: usize, point: Vector3<f64> },
+    /// Every motion law and load runs `k` times slower; the duration is `k` times longer.
+    TimeScale,
+    /// Load `load` (or every load) multiplied by the value.
+    LoadScale { load: Option<usize> },
+    /// The mass (kg) of `link`, its inertia scaled in proportion.
+    LinkMass { link: usize },
+    /// Component `axis` (0, 1, 2) of joint `joint`'s origin translation (m).
+    JointOffset { joint: usize, axis: usize },
+}
+
+/// One swept parameter and its values.
+#[derive(Clone, Debug)]
+pub struct Vary {
+    /// The column name, e.g. `payload(member3)`.
+    pub name: String,
+    pub parameter: Parameter,
+    pub values: Vec<f64>,
+}
+
+/// A sweep: a base model and scenario, and the parameters to vary over a full grid.
+pub struct Sweep {
+    pub model: Arc<Model>,
+    pub scenario: Scenario,
+    pub vary: Vec<Vary>,
+    /// Compare every run with its reference (closed form or Newton–Euler).
+    pub check_reference: bool,
+    /// Where the sweep came from, for messages.
+    pub source: String,
+}
+
+/// A sweep file, read.
+pub struct SweepFile {
+    pub sweep: Sweep,
+    /// The results file the sweep file names, resolved against the working directory.
+    pub out: Option<PathBuf>,
+}
+
+/// How a sweep runs.
+#[derive(Default)]
+pub struct SweepOptions<'a> {
+    /// Worker threads (`None`: one per core).
+    pub jobs: Option<usize>,
+    /// Write each run's MCAP log into this folder.
+    pub mcap_dir: Option<PathBuf>,
+    /// Called with (runs done, total runs) as runs finish, from any worker thread.
+    pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Finished within every rating.
+    Ok,
+    /// Finished, but a joint exceeded its URDF effort or velocity rating.
+    Exceeded,
+    /// Stopped with an error.
+    Failed,
+}
+
+impl RunStatus {
+    fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Exceeded => "exceeded",
+            RunStatus::Failed => "failed",
+        }
+    }
+}
+
+/// One run of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    /// Position in the grid (the first parameter varies slowest).
+    pub index: usize,
+    /// One value per swept parameter, in the sweep's order.
+    pub values: Vec<f64>,
+    pub status: RunStatus,
+    /// The error of a failed run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The run's sizing report (absent for a failed run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sizing: Option<Sizing>,
+    /// With `check_reference`: the largest |simulated − reference| actuation error over the
+    /// run, relative to the largest |reference actuation| of that joint, worst joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_relative_error: Option<f64>,
+}
+
+/// A finished sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepResult {
+    /// Parameter names, in column order.
+    pub parameters: Vec<String>,
+    /// Joint names.
+    pub joints: Vec<String>,
+    pub rows: Vec<Row>,
+    /// Worker threads used.
+    pub threads: usize,
+    /// Wall-clock time of the runs (s).
+    pub elapsed_s: f64,
+}
+
+fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
+    let values = match (&v.values, v.from, v.to, v.steps) {
+        (Some(list), None, None, None) => list.clone(),
+        (None, Some(a), Some(b), Some(n)) => {
+            if n == 0 {
+                return Err(Error::scenario(ctx, "steps must be at least 1"));
+            }
+            if n == 1 {
+                vec![a]
+            } else {
+                (0..n)
+                    .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                    .collect()
+            }
+        }
+        _ => {
+            return Err(Error::scenario(
+                ctx,
+                "give either values = [...] or all of from, to and steps",
+            ));
+        }
+    };
+    if values.is_empty() {
+        return Err(Error::scenario(ctx, "has no values"));
+    }
+    if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+        return Err(Error::scenario(ctx, format!("value {x} is not finite")));
+    }
+    Ok(values)
+}
+
+impl SweepFile {
+    /// Reads a sweep file and its base scenario.
+    pub fn read(path: &Path) -> Result<SweepFile> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let name = path.display().to_string();
+        let spec: SweepSpec = toml::from_str(&text).map_err(|e| {
+            Error::scenario(
+                &name,
+                format!("not a valid sweep file: {}", e.to_string().trim_end()),
+            )
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let base = ScenarioFile::read(&dir.join(&spec.scenario))?;
+        let sweep = Sweep::new(
+            base.model,
+            base.scenario,
+            &spec.vary,
+            spec.check_reference.unwrap_or(false),
+            &name,
+        )?;
+        Ok(SweepFile {
+            sweep,
+            out: spec.out,
+        })
+    }
+
+    /// Runs the sweep.
+    pub fn run(&self, options: &SweepOptions) -> Result<SweepResult> {
+        self.sweep.run(options)
+    }
+}
+
+impl Sweep {
+    fn new(
+        model: Model,
+        scenario: Scenario,
+        specs: &[VarySpec],
+        check_reference: bool,
+        source: &str,
+    ) -> Result<Sweep> {
+        let mut vary = Vec::new();
+        for (k, v) in specs.iter().enumerate() {
+            let ctx = format!("{source}: [[vary]] #{}", k + 1);
+            let allowed: &[&str] = match v.parameter.as_str() {
+                "payload" => &["link", "point"],
+                "time_scale" => &[],
+                "load_scale" => &["load"],
+                "link_mass" => &["link"],
+                "joint_offset" => &["joint", "axis"],
+                other => {
+                    return Err(Error::scenario(
+                        &ctx,
+                        format!(
+                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_offset\""
+                        ),
+                    ));
+                }
+            };
+            let given = [
+                ("link", v.link.is_some()),
+                ("point", v.point.is_some()),
+                ("load", v.load.is_some()),
+                ("joint", v.joint.is_some()),
+                ("axis", v.axis.is_some()),
+            ];
+            for (key, present) in given {
+                if present && !allowed.contains(&key) {
+                    return Err(Error::scenario(
+                        &ctx,
+                        format!("{key} is not a setting of parameter \"{}\"", v.parameter),
+                    ));
+                }
+            }
+            let values = values_of(v, &ctx)?;
+            let need = |what: &Option<String>, key: &str| {
+                what.clone().ok_or_else(|| {
+                    Error::scenario(
+                        &ctx,
+                        format!("parameter \"{}\" needs {key} = \"...\"", v.parameter),
+                    )
+                })
+            };
+            let (parameter, auto) = match v.parameter.as_str() {
+                "payload" => {
+                    let lname = need(&v.link, "link")?;
+                    let link = model.require_link(&lname, &ctx)?;
+                    let point = Vector3::from(v.point.unwrap_or([0.0; 3]));
+                    if !point.iter().all(|x| x.is_finite()) {
+                        return Err(Error::scenario(&ctx, "point has a non-finite component"));
+                    }
+                    (
+                        Parameter::Payload { link, point },
+                        format!("payload({lname})"),
+                    )
+                }
+                "time_scale" => {
+                    for (j, d) in scenario.drives.iter().enumerate() {
+                        if let Drive::Effort { .. } = d {
+                            return Err(Error::scenario(
+                                &ctx,
+                                format!(
+                                    "time_scale runs the same path faster or slower, so every moving joint must be prescribed; joint \"{}\" is effort-driven or passive",
+                                    model.joints[j].name
+                                ),
+                            ));
+                        }
+                    }
+                    (Parameter::TimeScale, "time_scale".to_string())
+                }
+                "load_scale" => {
+                    if let Some(l) = v.load {
+                        if l == 0 || l > scenario.loads.len() {
+                            return Err(Error::scenario(
+                                &ctx,
+                                format!(
+                                    "load = {l}: the base scenario has {} load(s), numbered from 1",
+                                    scenario.loads.len()
+                                ),
+                            ));
+                        }
+                    } else if scenario.loads.is_empty() {
+                        return Err(Error::scenario(&ctx, "the base scenario has no loads"));
+                    }
+                    (
+                        Parameter::LoadScale {
+                            load: v.load.map(|l| l - 1),
+                        },
+                        match v.load {
+                            Some(l) => format!("load_scale({l})"),
+                            None => "load_scale".to_string(),
+                        },
+                    )
+                }
+                "link_mass" => {
+                    let lname = need(&v.link, "link")?;
+                    let link = model.require_link(&lname, &ctx)?;
+                    if model.links[link].mass <= 0.0 {
+                        return Err(Error::scenario(
+                            &ctx,
+                            format!(
+                                "link \"{lname}\" has no mass whose inertia could be scaled; add mass with parameter = \"payload\""
+                            ),
+                        ));
+                    }
+                    (Parameter::LinkMass { link }, format!("link_mass({lname})"))
+                }
+                _ => {
+                    let jname = need(&v.joint, "joint")?;
+                    let joint = model.require_joint(&jname, &ctx)?;
+                    let axis = match v.axis.as_deref() {
+                        Some("x") => 0,
+                        Some("y") => 1,
+                        Some("z") => 2,
+                        Some(other) => {
+                            return Err(Error::scenario(
+                                &ctx,
+                                format!("axis = \"{other}\" is not one of \"x\", \"y\", \"z\""),
+                            ));
+                        }
+                        None => {
+                            return Err(Error::scenario(
+                                &ctx,
+                                "parameter \"joint_offset\" needs axis = \"x\", \"y\" or \"z\"",
+                            ));
+                        }
+                    };
+                    (
+                        Parameter::JointOffset { joint, axis },
+                        format!("joint_offset({jname}.{})", ["x", "y", "z"][axis]),
+                    )
+                }
+            };
+            vary.push(Vary {
+                name: v.name.clone().unwrap_or(auto),
+                parameter,
+                values,
+            });
+        }
+        if vary.is_empty() {
+            return Err(Error::scenario(
+                source,
+                "has no [[vary]] table: nothing to sweep",
+            ));
+        }
+        let total: f64 = vary.iter().map(|v| v.values.len() as f64).product();
+        if total > 1e6 {
+            return Err(Error::scenario(
+                source,
+                format!("the grid has {total} runs; at most a million"),
+            ));
+        }
+        Ok(Sweep {
+            model: Arc::new(model),
+            scenario,
+            vary,
+            check_reference,
+            source: source.to_string(),
+        })
+    }
+
+    /// A sweep of an existing model and scenario (for library users).
+    pub fn from_parts(
+        model: Model,
+        scenario: Scenario,
+        vary: Vec<Vary>,
+        check_reference: bool,
+    ) -> Result<Sweep> {
+        if vary.is_empty() {
+            return Err(Error::scenario("sweep", "nothing to vary"));
+        }
+        Ok(Sweep {
+            model: Arc::new(model),
+            scenario,
+            vary,
+            check_reference,
+            source: "sweep".into(),
+        })
+    }
+
+    /// The number of runs in the grid.
+    pub fn len(&self) -> usize {
+        self.vary.iter().map(|v| v.values.len()).product()
+    }
+
+    /// True if the grid is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameter values of run `index` (the first parameter varies slowest).
+    pub fn values_at(&self, index: usize) -> Vec<f64> {
+        let mut rest = index;
+        let mut out = vec![0.0; self.vary.len()];
+        for (k, v) in self.vary.iter().enumerate().rev() {
+            out[k] = v.values[rest % v.values.len()];
+            rest /= v.values.len();
+        }
+        out
+    }
+
+    /// The model and scenario of one run.
+    pub fn instance(&self, values: &[f64]) -> Result<(Model, Scenario)> {
+        let mut model = (*self.model).clone();
+        let mut s = self.scenario.clone();
+        for (v, &x) in self.vary.iter().zip(values) {
+            let ctx = format!("{} = {x}", v.name);
+            match &v.parameter {
+                Parameter::Payload { link, point } => {
+                    if x < 0.0 {
+                        return Err(Error::scenario(ctx, "a payload mass must not be negative"));
+                    }
+                    add_point_mass(&mut model.links[*link], x, point);
+                }
+                Parameter::LinkMass { link } => {
+                    if x <= 0.0 {
+                        return Err(Error::scenario(ctx, "a link mass must be positive"));
+                    }
+                    let l = &mut model.links[*link];
+                    let ratio = x / l.mass;
+                    l.inertia *= ratio;
+                    l.mass = x;
+                }
+                Parameter::JointOffset { joint, axis } => {
+                    model.joints[*joint].origin.translation.vector[*axis] = x;
+                }
+                Parameter::LoadScale { load } => {
+                    for (k, l) in s.loads.iter_mut().enumerate() {
+                        if load.is_none_or(|i| i == k) {
+                            for f in l.force.iter_mut().chain(l.torque.iter_mut()) {
+                                *f = f.affine(x, 0.0);
+                            }
+                        }
+                    }
+                }
+                Parameter::TimeScale => {
+                    if x <= 0.0 {
+                        return Err(Error::scenario(ctx, "a time scale must be positive"));
+                    }
+                    for d in s.drives.iter_mut() {
+                        if let Drive::Prescribed(law) = d {
+                            *law = law.time_scaled(x);
+                        }
+                    }
+                    for l in s.loads.iter_mut() {
+                        for f in l.force.iter_mut().chain(l.torque.iter_mut()) {
+                            *f = f.time_scaled(x);
+                        }
+                    }
+                    s.duration *= x;
+                }
+            }
+        }
+        s.validate(&model)?;
+        Ok((model, s))
+    }
+
+    fn run_one(&self, index: usize, mcap_dir: Option<&Path>) -> Row {
+        let values = self.values_at(index);
+        let failed = |e: Error| Row {
+            index,
+            values: values.clone(),
+            status: RunStatus::Failed,
+            error: Some(e.to_string()),
+            sizing: None,
+            max_relative_error: None,
+        };
+        let (model, scenario) = match self.instance(&values) {
+            Ok(x) => x,
+            Err(e) => return failed(e),
+        };
+        let options = RunOptions {
+            skip_reference: !self.check_reference,
+            log: mcap_dir.map(|d| LogOptions {
+                path: d.join(format!("run_{index:04}.mcap")),
+                hz: None,
+                package_paths: Vec::new(),
+            }),
+            ..Default::default()
+        };
+        match simulate_with(Arc::new(model), scenario, &options) {
+            Ok((report, _)) => {
+                let max_relative_error = report.max_error.as_ref().map(|errs| {
+                    errs.iter()
+                        .filter(|e| e.actuation_scale > 0.0)
+                        .map(|e| e.actuation / e.actuation_scale)
+                        .fold(0.0, f64::max)
+                });
+                let exceeded = !report.sizing.exceeded().is_empty();
+                Row {
+                    index,
+                    values,
+                    status: if exceeded {
+                        RunStatus::Exceeded
+                    } else {
+                        RunStatus::Ok
+                    },
+                    error: None,
+                    sizing: Some(report.sizing),
+                    max_relative_error,
+                }
+            }
+            Err(e) => failed(e),
+        }
+    }
+
+    /// Runs every point of the grid, in parallel unless `options.jobs` is 1.
+    pub fn run(&self, options: &SweepOptions) -> Result<SweepResult> {
+        if let Some(d) = &options.mcap_dir {
+            std::fs::create_dir_all(d).map_err(|source| Error::Io {
+                path: d.clone(),
+                source,
+            })?;
+        }
+        let n = self.len();
+        let done = AtomicUsize::new(0);
+        let start = std::time::Instant::now();
+        let work = |i: usize| {
+            let row = self.run_one(i, options.mcap_dir.as_deref());
+            let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(p) = options.progress {
+                p(k, n);
+            }
+            row
+        };
+        let (rows, threads) = match options.jobs {
+            Some(1) => ((0..n).map(work).collect::<Vec<_>>(), 1),
+            jobs => {
+                use rayon::prelude::*;
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(jobs.unwrap_or(0))
+                    // A run needs more than the 2 MiB default in unoptimised builds (the main
+                    // thread has 8 MiB); 16 MiB is address space, touched only as used.
+                    .stack_size(16 << 20)
+                    .build()
+                    .map_err(|e| Error::scenario("--jobs", e.to_string()))?;
+                let threads = pool.current_num_threads();
+                (
+                    pool.install(|| (0..n).into_par_iter().map(work).collect::<Vec<_>>()),
+                    threads,
+                )
+            }
+        };
+        Ok(SweepResult {
+            parameters: self.vary.iter().map(|v| v.name.clone()).collect(),
+            joints: self.model.joints.iter().map(|j| j.name.clone()).collect(),
+            rows,
+            threads,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// Adds a point mass `m` at `p` (link frame) to a link: new mass, centre of mass and inertia
+/// about the new centre (parallel-axis theorem).
+pub fn add_point_mass(link: &mut crate::model::Link, m: f64, p: &Vector3<f64>) {
+    if m == 0.0 {
+        return;
+    }
+    let total = link.mass + m;
+    let com = (link.com * link.mass + p * m) / total;
+    let shift = |d: Vector3<f64>| Matrix3::identity() * d.norm_squared() - d * d.transpose();
+    link.inertia += shift(link.com - com) * link.mass + shift(p - com) * m;
+    link.com = com;
+    link.mass = total;
+}
+
+/// The sizing columns of each joint, in CSV order: (suffix, value).
+fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 14] {
+    let margin = |c: Option<crate::sizing::LimitCheck>| c.map(|c| c.margin).unwrap_or(f64::NAN);
+    // A fixed joint has no effort, velocity or power: those columns stay empty.
+    let m = |x: f64| if j.kind == "fixed" { f64::NAN } else { x };
+    [
+        ("peak_effort", m(j.peak_effort.value)),
+        ("peak_effort_t", m(j.peak_effort.time)),
+        ("rms_effort", m(j.rms_effort)),
+        ("peak_velocity", m(j.peak_velocity.value)),
+        ("peak_velocity_t", m(j.peak_velocity.time)),
+        ("peak_power", m(j.peak_power.value)),
+        ("peak_power_t", m(j.peak_power.time)),
+        ("energy", m(j.energy)),
+        ("net_work", m(j.net_work)),
+        ("peak_constraint_force", j.peak_constraint_force.value),
+        ("peak_constraint_force_t", j.peak_constraint_force.time),
+        ("peak_constraint_moment", j.peak_constraint_moment.value),
+        ("effort_margin", margin(j.effort_limit)),
+        ("velocity_margin", margin(j.velocity_limit)),
+    ]
+}
+
+const COLUMN_SUFFIXES: [&str; 14] = [
+    "peak_effort",
+    "peak_effort_t",
+    "rms_effort",
+    "peak_velocity",
+    "peak_velocity_t",
+    "peak_power",
+    "peak_power_t",
+    "energy",
+    "net_work",
+    "peak_constraint_force",
+    "peak_constraint_force_t",
+    "peak_constraint_moment",
+    "effort_margin",
+    "velocity_margin",
+];
+
+fn out_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Output {
+        path: path.to_path_buf(),
+        what: "the sweep results",
+        message: e.to_string(),
+    }
+}
+
+/// Formats a number for the CSV: shortest text that reads back to the same f64; empty for NaN
+/// (a quantity that does not apply).
+fn num(x: f64) -> String {
+    if x.is_nan() {
+        String::new()
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The worst case of one quantity over a sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct Worst {
+    pub joint: String,
+    pub quantity: &'static str,
+    pub value: f64,
+    /// The run where it happened.
+    pub index: usize,
+    pub values: Vec<f64>,
+}
+
+impl SweepResult {
+    /// Runs that failed.
+    pub fn failed(&self) -> usize {
+        self.rows
+            .iter()
+            .filter(|r| r.status == RunStatus::Failed)
+            .count()
+    }
+
+    /// Runs that exceeded a rating.
+    pub fn exceeded(&self) -> usize {
+        self.rows
+            .iter()
+            .filter(|r| r.status == RunStatus::Exceeded)
+            .count()
+    }
+
+    /// The CSV header.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["run".to_string()];
+        h.extend(self.parameters.iter().cloned());
+        h.push("status".into());
+        h.push("error".into());
+        h.push("max_relative_error".into());
+        for j in &self.joints {
+            for s in COLUMN_SUFFIXES {
+                h.push(format!("{j}.{s}"));
+            }
+        }
+        h
+    }
+
+    /// The CSV records, one per run, in grid order.
+    pub fn records(&self) -> Vec<Vec<String>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut rec = vec![r.index.to_string()];
+                rec.extend(r.values.iter().map(|v| num(*v)));
+                rec.push(r.status.as_str().into());
+                rec.push(r.error.clone().unwrap_or_default());
+                rec.push(r.max_relative_error.map(num).unwrap_or_default());
+                for j in 0..self.joints.len() {
+                    match &r.sizing {
+                        Some(s) => rec.extend(joint_columns(&s.joints[j]).iter().map(|c| num(c.1))),
+                        None => rec.extend(std::iter::repeat_n(String::new(), 14)),
+                    }
+                }
+                rec
+            })
+            .collect()
+    }
+
+    /// Writes the rows as CSV.
+    pub fn write_csv(&self, path: &Path) -> Result<()> {
+        let mut w = csv::Writer::from_path(path).map_err(|e| out_err(path, e))?;
+        w.write_record(self.header())
+            .map_err(|e| out_err(path, e))?;
+        for rec in self.records() {
+            w.write_record(rec).map_err(|e| out_err(path, e))?;
+        }
+        w.flush().map_err(|e| out_err(path, e))
+    }
+
+    /// Writes the rows (and the worst cases) as JSON.
+    pub fn write_json(&self, path: &Path) -> Result<()> {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            parameters: &'a [String],
+            joints: &'a [String],
+            worst: Vec<Worst>,
+            rows: &'a [Row],
+        }
+        let text = serde_json::to_string_pretty(&Out {
+            parameters: &self.parameters,
+            joints: &self.joints,
+            worst: self.worst(),
+            rows: &self.rows,
+        })
+        .map_err(|e| out_err(path, e))?;
+        std::fs::write(path, text).map_err(|e| out_err(path, e))
+    }
+
+    /// Per joint, the worst peak effort, velocity, power and bearing loads over the finished
+    /// runs, with the parameter values of the run where each happened.
+    pub fn worst(&self) -> Vec<Worst> {
+        let mut out = Vec::new();
+        let quantities: [(&'static str, fn(&JointSizing) -> f64); 5] = [
+            ("peak_effort", |j| j.peak_effort.value),
+            ("peak_velocity", |j| j.peak_velocity.value),
+            ("peak_power", |j| j.peak_power.value),
+            ("peak_constraint_force", |j| j.peak_constraint_force.value),
+            ("peak_constraint_moment", |j| j.peak_constraint_moment.value),
+        ];
+        for (ji, name) in self.joints.iter().enumerate() {
+            for (q, get) in quantities {
+                let best = self
+                    .rows
+                    .iter()
+                    .filter_map(|r| r.sizing.as_ref().map(|s| (r, get(&s.joints[ji]))))
+                    .fold(None::<(&Row, f64)>, |acc, (r, v)| match acc {
+                        Some((_, b)) if b >= v => acc,
+                        _ => Some((r, v)),
+                    });
+                if let Some((r, v)) = best {
+                    out.push(Worst {
+                        joint: name.clone(),
+                        quantity: q,
+                        value: v,
+                        index: r.index,
+                        values: r.values.clone(),
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The worst cases, for a terminal.
+    pub fn summary_table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "sweep: {} runs over {} ({} ok, {} exceeded a rating, {} failed)",
+            self.rows.len(),
+            self.parameters.join(", "),
+            self.rows.len() - self.failed() - self.exceeded(),
+            self.exceeded(),
+            self.failed()
+        );
+        let _ = writeln!(s, "worst case per joint over the sweep:");
+        let kinds: Vec<&str> = self
+            .rows
+            .iter()
+            .find_map(|r| r.sizing.as_ref())
+            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
+            .unwrap_or_default();
+        for w in self.worst() {
+            let ji = self.joints.iter().position(|j| *j == w.joint).unwrap_or(0);
+            let fixed = kinds.get(ji) == Some(&"fixed");
+            if fixed && !w.quantity.starts_with("peak_constraint") {
+                continue;
+            }
+            let at: Vec<String> = self
+                .parameters
+                .iter()
+                .zip(&w.values)
+                .map(|(p, v)| format!("{p} = {v}"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "  {:<12} {:<24} {:>14.6}  run {} ({})",
+                w.joint,
+                w.quantity,
+                w.value,
+                w.index,
+                at.join(", ")
+            );
+        }
+        for r in self.rows.iter().filter(|r| r.status == RunStatus::Failed) {
+            let _ = writeln!(
+                s,
+                "  run {} failed: {}",
+                r.index,
+                r.error.as_deref().unwrap_or("")
+            );
+        }
+        s
+    }
+
+    /// Summary plots: per moving joint, the peak |effort| against the first parameter, one line
+    /// per combination of the others (at most five), and the joint's URDF effort rating. Returns the files written.
+    pub fn write_plots(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let Some(first) = self.rows.iter().find_map(|r| r.sizing.as_ref()) else {
+            return Ok(Vec::new());
+        };
+        let mut files = Vec::new();
+        for (ji, js) in first.joints.iter().enumerate() {
+            if js.kind == "fixed" {
+                continue;
+            }
+            // Group rows by the values of every parameter but the first.
+            let mut groups: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+            for r in &self.rows {
+                let Some(sz) = &r.sizing else { continue };
+                let key = r.values[1..].to_vec();
+                let g = match groups.iter().position(|g| g.0 == key) {
+                    Some(i) => &mut groups[i],
+                    None => {
+                        groups.push((key, Vec::new(), Vec::new()));
+                        groups.last_mut().expect("just pushed")
+                    }
+                };
+                g.1.push(r.values[0]);
+                g.2.push(sz.joints[ji].peak_effort.value);
+            }
+            // The joint's rating as a horizontal line, where the URDF gives one.
+            let xs: Vec<f64> = self.rows.iter().map(|r| r.values[0]).collect();
+            let span = [
+                xs.iter().copied().fold(f64::INFINITY, f64::min),
+                xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ];
+            let rating = js.effort_limit.map(|c| [c.limit; 2]);
+            let mut lines: Vec<crate::plot::Line> = groups
+                .iter()
+                .take(5)
+                .map(|(key, x, y)| crate::plot::Line {
+                    label: if key.is_empty() {
+                        format!("{} peak |effort|", js.name)
+                    } else {
+                        self.parameters[1..]
+                            .iter()
+                            .zip(key)
+                            .map(|(p, v)| format!("{p} = {v}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                    x,
+                    y,
+                    markers: false,
+                })
+                .collect();
+            if let Some(r) = &rating {
+                lines.push(crate::plot::Line {
+                    label: format!("rating <limit effort> = {}", r[0]),
+                    x: &span,
+                    y: r,
+                    markers: false,
+                });
+            }
+            let unit = if js.kind == "prismatic" {
+                "peak |force| (N)"
+            } else {
+                "peak |torque| (N·m)"
+            };
+            let stem = dir.join(format!("sweep_{}_peak_effort", js.name));
+            files.extend(crate::plot::chart(
+                &stem,
+                &format!("{}: peak effort over the sweep", js.name),
+                &self.parameters[0],
+                unit,
+                &lines,
+            )?);
+        }
+        Ok(files)
+    }
+}
