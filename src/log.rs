@@ -267,8 +267,8 @@ struct Channels {
     lagrange: Option<(u16, u16)>,
 }
 
-/// An MCAP file being written.
-pub struct RunLog {
+/// The file and the message builders; lives on the writer thread once the file is set up.
+struct LogWriter {
     writer: mcap::Writer<BufWriter<File>>,
     path: PathBuf,
     channels: Channels,
@@ -288,7 +288,7 @@ pub struct RunLog {
     pub warnings: Vec<String>,
 }
 
-impl RunLog {
+impl LogWriter {
     fn io(&self, e: impl std::fmt::Display) -> Error {
         log_error(&self.path, e)
     }
@@ -297,7 +297,7 @@ impl RunLog {
     /// the metadata.
     /// `lagrange`: the run has the seed's Lagrange solution (channels `/analytic/lagrange`,
     /// `/error/lagrange`).
-    pub fn create(setup: &LogSetup, lagrange: bool) -> Result<RunLog> {
+    fn create(setup: &LogSetup, lagrange: bool) -> Result<LogWriter> {
         let path = setup.path.to_path_buf();
         let file = File::create(&path)
             .map_err(|e| log_error(&path, format!("cannot create the file: {e}")))?;
@@ -385,7 +385,7 @@ impl RunLog {
                 add_channel(&mut writer, eff_sid, "/error/lagrange", "protobuf")?,
             ));
         }
-        let mut log = RunLog {
+        let mut log = LogWriter {
             writer,
             path: path.clone(),
             channels: Channels {
@@ -556,23 +556,13 @@ impl RunLog {
         self.write_raw(channel, t)
     }
 
-    /// True if step `step` is one that is logged.
-    pub fn logs_step(&self, step: usize) -> bool {
-        step % self.stride == 0
-    }
-
-    /// Logs the results of one instant (call it for every step; it keeps one in `stride`):
-    /// `reference` is the reference wrench of every joint, `lagrange` the seed's (M12, F23).
-    pub fn log(
+    /// Writes the messages of one logged instant.
+    fn log(
         &mut self,
         r: &StepResult,
         reference: Option<&[JointWrench]>,
         lagrange: Option<(f64, f64)>,
-        last: bool,
     ) -> Result<()> {
-        if !self.logs_step(r.step) && !last {
-            return Ok(());
-        }
         let t = r.time;
         // /tf
         let ts = stamp(t);
@@ -675,14 +665,175 @@ impl RunLog {
     }
 
     /// Finishes the file (summary, indexes) and returns the number of messages written.
-    pub fn finish(mut self) -> Result<u64> {
+    fn finish(mut self) -> Result<u64> {
         self.writer.finish().map_err(|e| log_error(&self.path, e))?;
         Ok(self.messages)
+    }
+}
+
+/// One logged instant, copied for the writer thread (recycled, so steady logging allocates
+/// nothing).
+#[derive(Default)]
+struct Item {
+    r: StepResult,
+    reference: Vec<JointWrench>,
+    has_reference: bool,
+    lagrange: Option<(f64, f64)>,
+}
+
+/// Instants in flight between the simulation and the writer thread: enough to ride out the
+/// writer's pauses (a chunk being finished), bounded so a slow disk cannot fill the memory.
+const QUEUE: usize = 1024;
+
+/// An MCAP file being written.
+///
+/// The file is set up (schemas, channels, robot, description, attachment, metadata) when it is
+/// created; after that each logged instant is copied into a queue and a writer thread builds,
+/// encodes, compresses and writes its messages, so the simulation does not wait for zstd. The
+/// file's bytes are the same as if it were written in line: one thread writes them, in order.
+/// A write error stops the run at the next logged step; [`RunLog::finish`] always waits for the
+/// writer and finishes the file (summary and indexes), so it stays readable.
+pub struct RunLog {
+    tx: Option<std::sync::mpsc::SyncSender<Box<Item>>>,
+    back: std::sync::mpsc::Receiver<Box<Item>>,
+    handle: Option<std::thread::JoinHandle<(Option<Error>, Result<u64>)>>,
+    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    failure: std::sync::Arc<std::sync::Mutex<Option<String>>>,
+    path: PathBuf,
+    stride: usize,
+    /// Warnings found while setting up the file (missing meshes, ...).
+    pub warnings: Vec<String>,
+}
+
+impl RunLog {
+    /// Creates the file and writes the channels, the robot, the description, the attachment and
+    /// the metadata.
+    /// `lagrange`: the run has the seed's Lagrange solution (channels `/analytic/lagrange`,
+    /// `/error/lagrange`).
+    pub fn create(setup: &LogSetup, lagrange: bool) -> Result<RunLog> {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        use std::sync::{Arc, Mutex, mpsc};
+        let mut w = LogWriter::create(setup, lagrange)?;
+        let (path, stride, warnings) = (w.path.clone(), w.stride, std::mem::take(&mut w.warnings));
+        let (tx, rx) = mpsc::sync_channel::<Box<Item>>(QUEUE);
+        let (back_tx, back) = mpsc::channel::<Box<Item>>();
+        let failed = Arc::new(AtomicBool::new(false));
+        let failure = Arc::new(Mutex::new(None));
+        let (f1, f2) = (failed.clone(), failure.clone());
+        let handle = std::thread::Builder::new()
+            .name("kinetostat-log".into())
+            .spawn(move || {
+                let mut first_error = None;
+                for item in rx {
+                    if first_error.is_none() {
+                        let reference = item.has_reference.then_some(&item.reference[..]);
+                        if let Err(e) = w.log(&item.r, reference, item.lagrange) {
+                            if let Ok(mut m) = f2.lock() {
+                                *m = Some(match &e {
+                                    Error::Log { message, .. } => message.clone(),
+                                    other => other.to_string(),
+                                });
+                            }
+                            f1.store(true, Ordering::Release);
+                            first_error = Some(e);
+                        }
+                    }
+                    // Hand the buffers back; the run may have ended, then they are dropped.
+                    let _ = back_tx.send(item);
+                }
+                (first_error, w.finish())
+            })
+            .map_err(|e| log_error(&path, format!("cannot start the writer thread: {e}")))?;
+        Ok(RunLog {
+            tx: Some(tx),
+            back,
+            handle: Some(handle),
+            failed,
+            failure,
+            path,
+            stride,
+            warnings,
+        })
+    }
+
+    /// True if step `step` is one that is logged.
+    pub fn logs_step(&self, step: usize) -> bool {
+        step % self.stride == 0
+    }
+
+    fn failure(&self) -> Error {
+        let m = self
+            .failure
+            .lock()
+            .ok()
+            .and_then(|m| m.clone())
+            .unwrap_or_else(|| "the log writer stopped".into());
+        Error::Log {
+            path: self.path.clone(),
+            message: m,
+        }
+    }
+
+    /// Logs the results of one instant (call it for every step; it keeps one in `stride`, and
+    /// the last): `reference` is the reference wrench of every joint, `lagrange` the seed's
+    /// (M12, F23).
+    pub fn log(
+        &mut self,
+        r: &StepResult,
+        reference: Option<&[JointWrench]>,
+        lagrange: Option<(f64, f64)>,
+        last: bool,
+    ) -> Result<()> {
+        if !self.logs_step(r.step) && !last {
+            return Ok(());
+        }
+        if self.failed.load(std::sync::atomic::Ordering::Acquire) {
+            return Err(self.failure());
+        }
+        let mut item = self.back.try_recv().unwrap_or_default();
+        let it = &mut *item;
+        it.r.step = r.step;
+        it.r.time = r.time;
+        it.r.joints.clone_from(&r.joints);
+        it.r.wrenches.clone_from(&r.wrenches);
+        it.r.link_poses.clone_from(&r.link_poses);
+        it.r.loads.clone_from(&r.loads);
+        it.has_reference = reference.is_some();
+        it.reference.clear();
+        it.reference.extend_from_slice(reference.unwrap_or(&[]));
+        it.lagrange = lagrange;
+        match &self.tx {
+            Some(tx) if tx.send(item).is_ok() => Ok(()),
+            _ => Err(self.failure()),
+        }
+    }
+
+    /// Waits for the writer, finishes the file (summary, indexes) and returns the number of
+    /// messages written; a write error met on the way is returned instead (the file is still
+    /// finished, holding everything written before it).
+    pub fn finish(mut self) -> Result<u64> {
+        drop(self.tx.take());
+        let handle = self.handle.take().expect("finish is called once");
+        match handle.join() {
+            Ok((None, finished)) => finished,
+            Ok((Some(e), _)) => Err(e),
+            Err(_) => Err(log_error(&self.path, "the log writer thread panicked")),
+        }
     }
 
     /// The file's path.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+}
+
+impl Drop for RunLog {
+    fn drop(&mut self) {
+        // Never leave the writer running (and the file unfinished) if `finish` was not called.
+        drop(self.tx.take());
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
     }
 }
 
