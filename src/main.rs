@@ -196,6 +196,10 @@ fn run(cli: Cli) -> Result<(), Error> {
                             p.display()
                         );
                     }
+                    // A divergence is a property of the whole scenario: say which one.
+                    if let (Error::Diverged { .. }, Some(file)) = (&e, &scenario_path) {
+                        return Err(Error::scenario(file.display().to_string(), e.to_string()));
+                    }
                     return Err(e);
                 }
             };

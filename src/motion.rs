@@ -148,6 +148,8 @@ pub struct TimeFunction {
     offset: f64,
     /// The function is `base(t / time_scale)`: the same values, `time_scale` times slower.
     time_scale: f64,
+    /// Where the expression came from (e.g. a scenario file and its joint), for run-time errors.
+    origin: std::sync::Arc<str>,
 }
 
 impl TimeFunction {
@@ -202,6 +204,7 @@ impl TimeFunction {
                     scale: 1.0,
                     offset: 0.0,
                     time_scale: 1.0,
+                    origin: context.into(),
                 })
             }
             [v] if v == "t" => {
@@ -220,6 +223,7 @@ impl TimeFunction {
                     scale: 1.0,
                     offset: 0.0,
                     time_scale: 1.0,
+                    origin: context.into(),
                 };
                 Ok(f)
             }
@@ -249,6 +253,7 @@ impl TimeFunction {
             scale: 1.0,
             offset: 0.0,
             time_scale: 1.0,
+            origin: "".into(),
         }
     }
 
@@ -263,6 +268,7 @@ impl TimeFunction {
             scale: 1.0,
             offset: 0.0,
             time_scale: 1.0,
+            origin: "".into(),
         }
     }
 
@@ -334,7 +340,7 @@ impl TimeFunction {
             }
             Some(e) => e[k].eval(&[t]).map_err(|e| Error::Expression {
                 expression: self.text.clone(),
-                context: format!("at t = {t} s"),
+                context: self.at(t),
                 message: e.to_string(),
             })?,
         };
@@ -342,11 +348,20 @@ impl TimeFunction {
             let what = ["value", "first derivative", "second derivative"][k];
             return Err(Error::Expression {
                 expression: self.text.clone(),
-                context: format!("at t = {t} s"),
+                context: self.at(t),
                 message: format!("its {what} is {v}, which is not finite"),
             });
         }
         Ok(v)
+    }
+
+    /// The context of a run-time error at time `t`.
+    fn at(&self, t: f64) -> String {
+        if self.origin.is_empty() {
+            format!("at t = {t} s")
+        } else {
+            format!("{}, at t = {t} s", self.origin)
+        }
     }
 
     /// f(t).

@@ -28,6 +28,9 @@ pub struct Peak {
     pub value: f64,
     /// The first time it occurred (s), to within rounding (see `record`).
     pub time: f64,
+    /// The magnitude at `time`.
+    #[serde(skip)]
+    at_time: f64,
 }
 
 impl Peak {
@@ -35,9 +38,11 @@ impl Peak {
         if magnitude > self.value {
             // A plateau (a constant load, say) keeps its first time: rounding noise of a part in
             // 10¹² does not move the peak's time. Near a smooth peak adjacent samples differ by
-            // far more (about (ω·dt)²), so the time there is exact to the step.
-            if magnitude > self.value * (1.0 + 1e-12) {
+            // far more (about (ω·dt)²), so the time there is exact to the step. The comparison
+            // is with the value at the recorded time, so a slow creep still moves it.
+            if magnitude > self.at_time * (1.0 + 1e-12) {
                 self.time = t;
+                self.at_time = magnitude;
             }
             self.value = magnitude;
         }

@@ -199,7 +199,8 @@ scenario_cases! {
         ["\"2*x\"", "[joints.joint_a] motion", "names unknown variable \"x\"",
          "the only variable is t"];
     expression_not_finite_at_run_time: Run "expression_not_finite_at_run_time.toml" =>
-        ["\"1/(t-0.25)\"", "at t = 0.25 s", "is inf, which is not finite"];
+        ["expression_not_finite_at_run_time.toml: [joints.joint_a]", "\"1/(t-0.25)\"",
+         "at t = 0.25 s", "is inf, which is not finite"];
     ambiguous_unary_minus_power: Read "ambiguous_unary_minus_power.toml" =>
         ["\"-t^2\"", "[joints.joint_a] motion", "is ambiguous", "-(t^...)"];
     unknown_load_link: Read "unknown_load_link.toml" =>

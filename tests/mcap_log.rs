@@ -1510,7 +1510,9 @@ fn a_run_failing_part_way_leaves_a_readable_file() {
     match &err {
         Error::Expression { context, .. } => {
             let t: f64 = context
-                .trim_start_matches("at t = ")
+                .rsplit("at t = ")
+                .next()
+                .unwrap_or_default()
                 .trim_end_matches(" s")
                 .parse()
                 .unwrap_or_else(|e| panic!("error context {context:?}: {e}"));
