@@ -152,11 +152,33 @@ where
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 19))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_position(lines, x0, x1, hi))
         .draw()
         .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// The upper corner whose quarter of the chart the lines keep lowest, so the legend covers
+/// as little as possible.
+fn legend_position(lines: &[Line], x0: f64, x1: f64, hi: f64) -> SeriesLabelPosition {
+    let quarter = 0.25 * (x1 - x0);
+    let (mut left, mut right) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for l in lines {
+        for (x, y) in l.x.iter().zip(l.y) {
+            if *x <= x0 + quarter {
+                left = left.max(*y);
+            }
+            if *x >= x1 - quarter {
+                right = right.max(*y);
+            }
+        }
+    }
+    if right >= hi && left < right {
+        SeriesLabelPosition::UpperLeft
+    } else {
+        SeriesLabelPosition::UpperRight
+    }
 }
 
 /// One chart, written as `stem.svg` and `stem.png`; returns the two paths.
