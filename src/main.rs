@@ -254,6 +254,14 @@ fn run(cli: Cli) -> Result<(), Error> {
                     file.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
                 ))
             });
+            // Fail before the runs, not after, if the results cannot be written.
+            for path in [&out, &out.with_extension("json")] {
+                std::fs::File::create(path).map_err(|e| Error::Output {
+                    path: path.to_path_buf(),
+                    what: "the sweep results",
+                    message: e.to_string(),
+                })?;
+            }
             let bar = Progress::new(quiet, "sweeping");
             let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
             let options = kinetostat::sweep::SweepOptions {

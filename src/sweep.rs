@@ -424,7 +424,9 @@ impl Sweep {
         })
     }
 
-    /// A sweep of an existing model and scenario (for library users).
+    /// A sweep of an existing model and scenario (for library users). The parameters are
+    /// checked as a sweep file's are: indices in range, values present and finite, time
+    /// scaling only of prescribed motion.
     pub fn from_parts(
         model: Model,
         scenario: Scenario,
@@ -433,6 +435,38 @@ impl Sweep {
     ) -> Result<Sweep> {
         if vary.is_empty() {
             return Err(Error::scenario("sweep", "nothing to vary"));
+        }
+        for v in &vary {
+            let ctx = format!("sweep parameter {}", v.name);
+            if v.values.is_empty() {
+                return Err(Error::scenario(&ctx, "has no values"));
+            }
+            if let Some(x) = v.values.iter().find(|x| !x.is_finite()) {
+                return Err(Error::scenario(&ctx, format!("value {x} is not finite")));
+            }
+            let ok = match &v.parameter {
+                Parameter::Payload { link, point } => {
+                    *link < model.links.len() && point.iter().all(|x| x.is_finite())
+                }
+                Parameter::LinkMass { link } => {
+                    *link < model.links.len() && model.links[*link].mass > 0.0
+                }
+                Parameter::JointOffset { joint, axis } => *joint < model.joints.len() && *axis < 3,
+                Parameter::LoadScale { load } => load.is_none_or(|l| l < scenario.loads.len()),
+                Parameter::TimeScale => !scenario
+                    .drives
+                    .iter()
+                    .any(|d| matches!(d, Drive::Effort { .. })),
+            };
+            if !ok {
+                return Err(Error::scenario(
+                    &ctx,
+                    format!(
+                        "{:?} does not apply to this model and scenario (an index out of range, a massless link, or a time scale with effort-driven joints)",
+                        v.parameter
+                    ),
+                ));
+            }
         }
         Ok(Sweep {
             model: Arc::new(model),
@@ -464,12 +498,24 @@ impl Sweep {
         out
     }
 
-    /// The model and scenario of one run.
+    /// The model and scenario of one run. A link's mass is set (`link_mass`) before payloads
+    /// are added to it, whatever the order of the `[[vary]]` tables.
     pub fn instance(&self, values: &[f64]) -> Result<(Model, Scenario)> {
         let mut model = (*self.model).clone();
         let mut s = self.scenario.clone();
-        for (v, &x) in self.vary.iter().zip(values) {
-            let ctx = format!("{} = {x}", v.name);
+        let mut order: Vec<usize> = (0..self.vary.len()).collect();
+        order.sort_by_key(|&k| !matches!(self.vary[k].parameter, Parameter::LinkMass { .. }));
+        let at = || {
+            self.vary
+                .iter()
+                .zip(values)
+                .map(|(v, x)| format!("{} = {}", v.name, short(*x)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        for k in order {
+            let (v, x) = (&self.vary[k], values[k]);
+            let ctx = format!("{} = {}", v.name, short(x));
             match &v.parameter {
                 Parameter::Payload { link, point } => {
                     if x < 0.0 {
@@ -516,7 +562,23 @@ impl Sweep {
                 }
             }
         }
-        s.validate(&model)?;
+        // A huge value can overflow the mass properties; the physics must not see that.
+        for l in &model.links {
+            let finite = l.mass.is_finite()
+                && l.com.iter().all(|c| c.is_finite())
+                && l.inertia.iter().all(|c| c.is_finite());
+            if !finite {
+                return Err(Error::scenario(
+                    at(),
+                    format!(
+                        "link \"{}\" gets a non-finite mass, centre of mass or inertia",
+                        l.name
+                    ),
+                ));
+            }
+        }
+        s.validate(&model)
+            .map_err(|e| Error::scenario(at(), e.to_string()))?;
         Ok((model, s))
     }
 
@@ -681,8 +743,15 @@ fn out_err(path: &Path, e: impl std::fmt::Display) -> Error {
 /// Formats a number for the CSV: shortest text that reads back to the same f64; empty for NaN
 /// (a quantity that does not apply).
 fn num(x: f64) -> String {
-    if x.is_nan() {
-        String::new()
+    if x.is_nan() { String::new() } else { short(x) }
+}
+
+/// The shortest text that reads back to the same f64, in exponent form for very large or small
+/// magnitudes (Rust's plain form would print 1e308 with 309 digits).
+fn short(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e15).contains(&a) {
+        format!("{x:e}")
     } else {
         format!("{x}")
     }
@@ -846,7 +915,7 @@ impl SweepResult {
                 .parameters
                 .iter()
                 .zip(&w.values)
-                .map(|(p, v)| format!("{p} = {v}"))
+                .map(|(p, v)| format!("{p} = {}", short(*v)))
                 .collect();
             let _ = writeln!(
                 s,
