@@ -681,9 +681,20 @@ struct Item {
     lagrange: Option<(f64, f64)>,
 }
 
-/// Instants in flight between the simulation and the writer thread: enough to ride out the
+/// Logged instants travel to the writer thread in batches of this many (one wake-up of the
+/// writer per batch, not per instant).
+const BATCH: usize = 64;
+
+/// Batches in flight between the simulation and the writer thread: enough to ride out the
 /// writer's pauses (a chunk being finished), bounded so a slow disk cannot fill the memory.
-const QUEUE: usize = 1024;
+const QUEUE: usize = 16;
+
+/// A batch of logged instants; `items[..used]` are filled, the rest are spare buffers.
+#[derive(Default)]
+struct Batch {
+    items: Vec<Item>,
+    used: usize,
+}
 
 /// An MCAP file being written.
 ///
@@ -694,8 +705,9 @@ const QUEUE: usize = 1024;
 /// A write error stops the run at the next logged step; [`RunLog::finish`] always waits for the
 /// writer and finishes the file (summary and indexes), so it stays readable.
 pub struct RunLog {
-    tx: Option<std::sync::mpsc::SyncSender<Box<Item>>>,
-    back: std::sync::mpsc::Receiver<Box<Item>>,
+    tx: Option<std::sync::mpsc::SyncSender<Batch>>,
+    back: std::sync::mpsc::Receiver<Batch>,
+    batch: Batch,
     handle: Option<std::thread::JoinHandle<(Option<Error>, Result<u64>)>>,
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     failure: std::sync::Arc<std::sync::Mutex<Option<String>>>,
@@ -715,8 +727,8 @@ impl RunLog {
         use std::sync::{Arc, Mutex, mpsc};
         let mut w = LogWriter::create(setup, lagrange)?;
         let (path, stride, warnings) = (w.path.clone(), w.stride, std::mem::take(&mut w.warnings));
-        let (tx, rx) = mpsc::sync_channel::<Box<Item>>(QUEUE);
-        let (back_tx, back) = mpsc::channel::<Box<Item>>();
+        let (tx, rx) = mpsc::sync_channel::<Batch>(QUEUE);
+        let (back_tx, back) = mpsc::channel::<Batch>();
         let failed = Arc::new(AtomicBool::new(false));
         let failure = Arc::new(Mutex::new(None));
         let (f1, f2) = (failed.clone(), failure.clone());
@@ -724,8 +736,11 @@ impl RunLog {
             .name("kinetostat-log".into())
             .spawn(move || {
                 let mut first_error = None;
-                for item in rx {
-                    if first_error.is_none() {
+                for batch in rx {
+                    for item in &batch.items[..batch.used] {
+                        if first_error.is_some() {
+                            break;
+                        }
                         let reference = item.has_reference.then_some(&item.reference[..]);
                         if let Err(e) = w.log(&item.r, reference, item.lagrange) {
                             if let Ok(mut m) = f2.lock() {
@@ -739,7 +754,7 @@ impl RunLog {
                         }
                     }
                     // Hand the buffers back; the run may have ended, then they are dropped.
-                    let _ = back_tx.send(item);
+                    let _ = back_tx.send(batch);
                 }
                 (first_error, w.finish())
             })
@@ -747,6 +762,7 @@ impl RunLog {
         Ok(RunLog {
             tx: Some(tx),
             back,
+            batch: Batch::default(),
             handle: Some(handle),
             failed,
             failure,
@@ -790,8 +806,11 @@ impl RunLog {
         if self.failed.load(std::sync::atomic::Ordering::Acquire) {
             return Err(self.failure());
         }
-        let mut item = self.back.try_recv().unwrap_or_default();
-        let it = &mut *item;
+        if self.batch.used == self.batch.items.len() {
+            self.batch.items.push(Item::default());
+        }
+        let it = &mut self.batch.items[self.batch.used];
+        self.batch.used += 1;
         it.r.step = r.step;
         it.r.time = r.time;
         it.r.joints.clone_from(&r.joints);
@@ -802,8 +821,22 @@ impl RunLog {
         it.reference.clear();
         it.reference.extend_from_slice(reference.unwrap_or(&[]));
         it.lagrange = lagrange;
+        if self.batch.used == BATCH {
+            self.send_batch()?;
+        }
+        Ok(())
+    }
+
+    /// Sends the filled part of the current batch to the writer.
+    fn send_batch(&mut self) -> Result<()> {
+        if self.batch.used == 0 {
+            return Ok(());
+        }
+        let mut next = self.back.try_recv().unwrap_or_default();
+        next.used = 0;
+        let full = std::mem::replace(&mut self.batch, next);
         match &self.tx {
-            Some(tx) if tx.send(item).is_ok() => Ok(()),
+            Some(tx) if tx.send(full).is_ok() => Ok(()),
             _ => Err(self.failure()),
         }
     }
@@ -812,10 +845,11 @@ impl RunLog {
     /// messages written; a write error met on the way is returned instead (the file is still
     /// finished, holding everything written before it).
     pub fn finish(mut self) -> Result<u64> {
+        let sent = self.send_batch();
         drop(self.tx.take());
         let handle = self.handle.take().expect("finish is called once");
         match handle.join() {
-            Ok((None, finished)) => finished,
+            Ok((None, finished)) => sent.and(finished),
             Ok((Some(e), _)) => Err(e),
             Err(_) => Err(log_error(&self.path, "the log writer thread panicked")),
         }
@@ -829,7 +863,11 @@ impl RunLog {
 
 impl Drop for RunLog {
     fn drop(&mut self) {
-        // Never leave the writer running (and the file unfinished) if `finish` was not called.
+        // Never leave the writer running (and the file unfinished) if `finish` was not called;
+        // what was logged is still written.
+        if self.tx.is_some() {
+            let _ = self.send_batch();
+        }
         drop(self.tx.take());
         if let Some(h) = self.handle.take() {
             let _ = h.join();
