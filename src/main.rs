@@ -196,9 +196,14 @@ fn run(cli: Cli) -> Result<(), Error> {
                             p.display()
                         );
                     }
-                    // A divergence is a property of the whole scenario: say which one.
-                    if let (Error::Diverged { .. }, Some(file)) = (&e, &scenario_path) {
-                        return Err(Error::scenario(file.display().to_string(), e.to_string()));
+                    // A run-time error (a divergence, a limit left under limits = "error", a
+                    // law that turns non-finite) names the scenario file it came from.
+                    if let Some(file) = &scenario_path {
+                        let name = file.display().to_string();
+                        if !matches!(e, Error::Interrupted { .. }) && !e.to_string().contains(&name)
+                        {
+                            return Err(Error::scenario(name, e.to_string()));
+                        }
                     }
                     return Err(e);
                 }

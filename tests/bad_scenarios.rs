@@ -315,7 +315,9 @@ fn cli_problem(case: &Case) -> Option<String> {
     let out = kinetostat(&args);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let mut want = vec!["error"];
-    if case.stage == Stage::Read {
+    // A file that fails to read names the file at fault; a run that fails names its
+    // scenario file too.
+    if matches!(case.stage, Stage::Read | Stage::Run) {
         want.push(case.names);
     }
     want.extend_from_slice(case.expected);
