@@ -152,13 +152,18 @@ fn apply_mimics(model: &Model, s: &mut Scenario, src: &str) -> Result<()> {
         let leader = &model.joints[m.leader];
         s.drives[j] = match &s.drives[m.leader] {
             Drive::Prescribed(law) => Drive::Prescribed(law.affine(m.multiplier, m.offset)),
-            _ => {
+            // An effort-driven or passive leader: the follower is a free joint held to
+            // q = m·q_leader + o by rapier's DoF coupling (see `Simulation::new`); it has no
+            // effort of its own, and its reported actuation is what the coupling transmits.
+            Drive::Effort { q0, v0, .. } => Drive::Effort {
+                effort: TimeFunction::constant(0.0),
+                q0: m.multiplier * q0 + m.offset,
+                v0: m.multiplier * v0,
+            },
+            Drive::Fixed => {
                 return Err(Error::scenario(
                     format!("{src}: joint \"{}\"", joint.name),
-                    format!(
-                        "mimics joint \"{}\", which is not prescribed; a mimic joint can follow a prescribed joint only",
-                        leader.name
-                    ),
+                    format!("mimics joint \"{}\", which is fixed", leader.name),
                 ));
             }
         };

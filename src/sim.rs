@@ -242,6 +242,29 @@ impl Simulation {
                     dof[j] = Some(link.assembly_id());
                 }
             }
+            // A <mimic> joint whose leader moves freely is held to q = m·q_leader + o by a
+            // holonomic coupling of the two generalized coordinates (rapier's velocity-level
+            // equality constraint). Our joints move along their local X axis: spatial axis 0
+            // for a translation, 3 for a rotation.
+            let spatial_axis = |k: JointKind| if k == JointKind::Prismatic { 0 } else { 3 };
+            for (j, joint) in model.joints.iter().enumerate() {
+                let Some(m) = joint.mimic else { continue };
+                let leader = &model.joints[m.leader];
+                if let (Drive::Effort { .. }, Drive::Effort { .. }) =
+                    (&scenario.drives[m.leader], &scenario.drives[j])
+                {
+                    mb.add_dof_coupling(MultibodyDofCoupling {
+                        link1: mb_link[leader.child],
+                        dof1: 0,
+                        axis1: spatial_axis(leader.kind),
+                        link2: mb_link[joint.child],
+                        dof2: 0,
+                        axis2: spatial_axis(joint.kind),
+                        coeff: m.multiplier,
+                        offset: m.offset,
+                    });
+                }
+            }
             // rapier's own default damping (0.1 on angular dofs) is replaced by the URDF's.
             let damping = mb.damping_mut();
             damping.fill(0.0);

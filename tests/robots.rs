@@ -212,3 +212,76 @@ motion = "0.01*sin(2*t)"
     assert!(worst_q < 1e-15, "follower position error {worst_q:e}");
     assert!(worst_f < 1e-13, "follower force error {worst_f:e} N");
 }
+
+/// A `<mimic>` joint whose leader is effort-driven: the two fingers form one degree of freedom
+/// (rapier's DoF coupling holds q_r = −q_l + 0.002 m). The effort F(t) = 2 sin 5t at the left
+/// finger moves the inertia of both, M = m_l + (−1)²·m_r = 0.2 kg, along Y (gravity is across
+/// the axis), so q̈_l = F/M at every instant, and each finger needs its own mass times its own
+/// acceleration along its axis: the left one F·m_l/M, the right one −F·m_r/M, which the
+/// coupling transmits. The coupling does no work, so F = act_l + m·act_r with m = −1
+/// (virtual work of the constraint q_r − m q_l = o). Semi-implicit Euler gives
+/// q̇_l(t_n) = Σ q̈ dt exactly on the samples, so q̈ (Δv/dt) equals F(t_n)/M to rounding.
+#[test]
+fn a_mimic_joint_follows_an_effort_driven_leader() {
+    let text = r#"
+robot = "mimic_gripper.urdf"
+dt = 1e-3
+duration = 1.0
+[joints.left_finger_joint]
+effort = "2*sin(5*t)"
+"#;
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let f = ScenarioFile::parse(
+        text,
+        "mimic_effort.toml",
+        Some(&dir),
+        kinetostat::scenario_file::RobotSource::Files,
+    )
+    .unwrap();
+    let model = Arc::new(f.model);
+    let (l, r_) = (
+        model.joint_index("left_finger_joint").unwrap(),
+        model.joint_index("right_finger_joint").unwrap(),
+    );
+    let (m_l, m_r, mult) = (0.1, 0.1, -1.0);
+    let big_m = m_l + mult * mult * m_r;
+    let gravity = f.scenario.gravity;
+    let mut reference = Reference::for_run(&model, &f.scenario);
+    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap();
+    let (mut worst_q, mut worst_vw, mut worst_l, mut worst_r, mut worst_ref) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut moved = 0.0f64;
+    sim.run(|r| {
+        let t = r.time;
+        let force = 2.0 * (5.0 * t).sin();
+        let (jl, jr) = (&r.joints[l], &r.joints[r_]);
+        moved = moved.max(jl.position.abs());
+        worst_q = worst_q.max((jr.position - (mult * jl.position + 0.002)).abs());
+        let (al, ar) = (r.wrenches[l].actuation, r.wrenches[r_].actuation);
+        worst_vw = worst_vw.max((al + mult * ar - force).abs());
+        worst_l = worst_l.max((al - force * m_l / big_m).abs());
+        worst_r = worst_r.max((ar - mult * force * m_r / big_m).abs());
+        let refw = reference.at(&model, &gravity, r)?;
+        worst_ref = worst_ref
+            .max((al - refw[l].actuation).abs())
+            .max((ar - refw[r_].actuation).abs());
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "effort-driven mimic: |q_r - (m q_l + o)| {worst_q:.2e} m, virtual work {worst_vw:.2e} N, left {worst_l:.2e} N, right {worst_r:.2e} N, vs RNEA {worst_ref:.2e} N"
+    );
+    assert!(
+        moved > 0.5,
+        "the fingers must actually move (|q_l| up to {moved} m)"
+    );
+    // The coupling is a velocity-level constraint solved exactly (one dof pair, direct
+    // solve), integrated with the same positions: the residual is rounding of q ~ 1 m.
+    assert!(worst_q < 1e-12, "follower position error {worst_q:e} m");
+    // The forces come from q̈ = Δv/dt: rounding of v (up to 4 m/s) over dt = 1e-3 s gives
+    // about 2.2e-16·4/1e-3 ≈ 9e-13 m/s², i.e. 9e-14 N on 0.1 kg; 1e-12 N leaves a factor 10.
+    assert!(worst_vw < 1e-12, "F - (act_l + m act_r) = {worst_vw:e} N");
+    assert!(worst_l < 1e-12, "left finger force error {worst_l:e} N");
+    assert!(worst_r < 1e-12, "right finger force error {worst_r:e} N");
+    assert!(worst_ref < 1e-12, "simulation vs RNEA {worst_ref:e} N");
+}
