@@ -7,7 +7,7 @@
 //! reference differ by rounding only: a few ulps of each quantity's scale per operation over a
 //! chain of at most a dozen bodies, far below the 1e-9 asserted here.
 
-use kinetostat::model::JointKind;
+use kinetostat::model::{JointKind, Model};
 use kinetostat::reference::Reference;
 use kinetostat::scenario_file::ScenarioFile;
 use kinetostat::sim::Simulation;
@@ -168,34 +168,37 @@ fn a_passive_double_pendulum_keeps_its_energy() {
     );
 }
 
-/// A `<mimic>` joint follows its leader: q_right = −q_left + 0.002 m at every step, with the
-/// follower's own reaction reported and matching the reference; a finger of mass m moving
-/// along Y with q̈ = −(−0.01·4·sin 2t) needs the force m·q̈ along its axis (gravity is across it).
-#[test]
-fn a_mimic_joint_follows_its_leader() {
-    let text = r#"
-robot = "mimic_gripper.urdf"
-dt = 1e-3
-duration = 1.0
-[joints.left_finger_joint]
-motion = "0.01*sin(2*t)"
-"#;
+/// The mimic gripper (tests/data/mimic_gripper.urdf) with the left finger driven as `drive`
+/// (a TOML line) for 1 s at dt = 1e-3: the model, the scenario, and the two finger joints.
+fn mimic_gripper(drive: &str) -> (Arc<Model>, kinetostat::scenario::Scenario, usize, usize) {
+    let text = format!(
+        "robot = \"mimic_gripper.urdf\"\ndt = 1e-3\nduration = 1.0\n[joints.left_finger_joint]\n{drive}\n"
+    );
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
     let f = ScenarioFile::parse(
-        text,
+        &text,
         "mimic.toml",
         Some(&dir),
         kinetostat::scenario_file::RobotSource::Files,
     )
     .unwrap();
     let model = Arc::new(f.model);
-    let (l, r_) = (
+    let (l, r) = (
         model.joint_index("left_finger_joint").unwrap(),
         model.joint_index("right_finger_joint").unwrap(),
     );
-    let gravity = f.scenario.gravity;
-    let mut reference = Reference::for_run(&model, &f.scenario);
-    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap();
+    (model, f.scenario, l, r)
+}
+
+/// A `<mimic>` joint follows its leader: q_right = −q_left + 0.002 m at every step, with the
+/// follower's own reaction reported and matching the reference; a finger of mass m moving
+/// along Y with q̈ = −(−0.01·4·sin 2t) needs the force m·q̈ along its axis (gravity is across it).
+#[test]
+fn a_mimic_joint_follows_its_leader() {
+    let (model, scenario, l, r_) = mimic_gripper("motion = \"0.01*sin(2*t)\"");
+    let gravity = scenario.gravity;
+    let mut reference = Reference::for_run(&model, &scenario);
+    let mut sim = Simulation::new(model.clone(), scenario).unwrap();
     let (mut worst_q, mut worst_f) = (0.0f64, 0.0f64);
     sim.run(|r| {
         let t = r.time;
@@ -223,31 +226,12 @@ motion = "0.01*sin(2*t)"
 /// q̇_l(t_n) = Σ q̈ dt exactly on the samples, so q̈ (Δv/dt) equals F(t_n)/M to rounding.
 #[test]
 fn a_mimic_joint_follows_an_effort_driven_leader() {
-    let text = r#"
-robot = "mimic_gripper.urdf"
-dt = 1e-3
-duration = 1.0
-[joints.left_finger_joint]
-effort = "2*sin(5*t)"
-"#;
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
-    let f = ScenarioFile::parse(
-        text,
-        "mimic_effort.toml",
-        Some(&dir),
-        kinetostat::scenario_file::RobotSource::Files,
-    )
-    .unwrap();
-    let model = Arc::new(f.model);
-    let (l, r_) = (
-        model.joint_index("left_finger_joint").unwrap(),
-        model.joint_index("right_finger_joint").unwrap(),
-    );
+    let (model, scenario, l, r_) = mimic_gripper("effort = \"2*sin(5*t)\"");
     let (m_l, m_r, mult) = (0.1, 0.1, -1.0);
     let big_m = m_l + mult * mult * m_r;
-    let gravity = f.scenario.gravity;
-    let mut reference = Reference::for_run(&model, &f.scenario);
-    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap();
+    let gravity = scenario.gravity;
+    let mut reference = Reference::for_run(&model, &scenario);
+    let mut sim = Simulation::new(model.clone(), scenario).unwrap();
     let (mut worst_q, mut worst_vw, mut worst_l, mut worst_r, mut worst_ref) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut moved = 0.0f64;
