@@ -48,8 +48,8 @@ pub enum Error {
         message: String,
     },
     /// `--check-limits`: a run exceeded a joint's URDF rating (or a sweep run failed).
-    #[error("{count} joint rating(s) exceeded or run(s) failed (--check-limits); see the report")]
-    LimitsExceeded { count: usize },
+    #[error("{what} (--check-limits); see the report")]
+    LimitsExceeded { what: String },
     /// The run was interrupted (Ctrl-C).
     #[error("interrupted at t = {time} s")]
     Interrupted { time: f64 },

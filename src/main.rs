@@ -82,8 +82,9 @@ enum Command {
     Sweep {
         /// A sweep file (TOML), e.g. robots/three_member_sweep.toml.
         file: PathBuf,
-        /// The CSV file to write (default: the sweep file's `out`, else SWEEP.csv beside it in
-        /// the working directory). A JSON file with the same rows is written next to it.
+        /// The CSV file to write (default: the sweep file's `out`, else SWEEP.csv, where SWEEP
+        /// is the sweep file's name; both relative to the working directory). A JSON file with
+        /// the same rows is written next to it, with the extension .json.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
         /// Also write each run's MCAP log into DIR (run_0000.mcap, ...).
@@ -190,7 +191,10 @@ fn run(cli: Cli) -> Result<(), Error> {
             let (report, summary) = match result {
                 Ok(x) => x,
                 Err(e) => {
-                    if let Some(p) = log_path.filter(|p| p.exists()) {
+                    // The log was finished unless writing it is what failed; a plot that
+                    // failed after the run does not make the run stop early.
+                    let finished = !matches!(e, Error::Log { .. } | Error::Output { .. });
+                    if let Some(p) = log_path.filter(|p| finished && p.exists()) {
                         eprintln!(
                             "kinetostat: the run log {} holds the steps before the stop and is readable",
                             p.display()
@@ -238,7 +242,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             if check_limits && !exceeded.is_empty() {
                 return Err(Error::LimitsExceeded {
-                    count: exceeded.len(),
+                    what: format!("{} joint rating(s) exceeded", exceeded.len()),
                 });
             }
             Ok(())
@@ -259,13 +263,32 @@ fn run(cli: Cli) -> Result<(), Error> {
                     file.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
                 ))
             });
-            // Fail before the runs, not after, if the results cannot be written.
-            for path in [&out, &out.with_extension("json")] {
-                std::fs::File::create(path).map_err(|e| Error::Output {
-                    path: path.to_path_buf(),
-                    what: "the sweep results",
-                    message: e.to_string(),
-                })?;
+            let json = out.with_extension("json");
+            if json == out {
+                return Err(Error::scenario(
+                    "--out",
+                    format!(
+                        "{}: give the CSV file's name; the JSON is written beside it with the extension .json",
+                        out.display()
+                    ),
+                ));
+            }
+            // Fail before the runs, not after, if the results cannot be written; an existing
+            // file is opened without truncating it, a new one is removed again.
+            for path in [&out, &json] {
+                let existed = path.exists();
+                std::fs::OpenOptions::new()
+                    .append(true)
+                    .create(true)
+                    .open(path)
+                    .map_err(|e| Error::Output {
+                        path: path.to_path_buf(),
+                        what: "the sweep results",
+                        message: e.to_string(),
+                    })?;
+                if !existed {
+                    let _ = std::fs::remove_file(path);
+                }
             }
             let bar = Progress::new(quiet, "sweeping");
             let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
@@ -277,7 +300,6 @@ fn run(cli: Cli) -> Result<(), Error> {
             let result = sweep.run(&options);
             bar.finish();
             let result = result?;
-            let json = out.with_extension("json");
             result.write_csv(&out)?;
             result.write_json(&json)?;
             print!("{}", result.summary_table());
@@ -300,7 +322,11 @@ fn run(cli: Cli) -> Result<(), Error> {
             );
             if check_limits && (result.failed() > 0 || result.exceeded() > 0) {
                 return Err(Error::LimitsExceeded {
-                    count: result.failed() + result.exceeded(),
+                    what: format!(
+                        "{} run(s) exceeded a joint rating and {} run(s) failed",
+                        result.exceeded(),
+                        result.failed()
+                    ),
                 });
             }
             Ok(())

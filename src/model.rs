@@ -696,11 +696,12 @@ impl Model {
                 effort: l.effort,
                 velocity: l.velocity,
             })
-        } else if kind == JointKind::Continuous
+        } else if kind != JointKind::Fixed
             && ((l.effort.is_finite() && l.effort > 0.0)
                 || (l.velocity.is_finite() && l.velocity > 0.0))
         {
-            // A continuous joint has no position limits, but its actuator may have ratings.
+            // No position limits (a continuous joint, or URDF 1.2's infinite lower/upper), but
+            // the actuator may have ratings.
             Some(JointLimit {
                 lower: f64::NEG_INFINITY,
                 upper: f64::INFINITY,

@@ -33,14 +33,32 @@ impl PlotData {
     }
 }
 
-const COLORS: [RGBColor; 6] = [
+const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
 ];
+
+/// A name made safe as a file name: anything but letters, digits, '-', '_' and '.' becomes '_'
+/// (a URDF joint may be called "arm/tilt").
+pub(crate) fn file_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
 
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output {
@@ -110,7 +128,15 @@ where
         lo = -1.0;
         hi = 1.0;
     }
-    let pad = ((hi - lo).abs() * 0.08).max(1e-9 * hi.abs().max(lo.abs()).max(1.0));
+    let scale = hi.abs().max(lo.abs());
+    let pad = if hi - lo > 1e-6 * scale {
+        (hi - lo) * 0.08
+    } else if scale > 0.0 {
+        // A constant (up to rounding): show it in a band of ±10% so the ticks read.
+        0.1 * scale
+    } else {
+        1.0
+    };
     let xpad = if x1 > x0 {
         0.0
     } else {
@@ -190,7 +216,13 @@ pub(crate) fn chart(
     lines: &[Line],
 ) -> Result<Vec<PathBuf>> {
     register_fonts();
-    let svg = stem.with_extension("svg");
+    // Appended, not `with_extension`: a joint named "slide.1" must not lose its ".1".
+    let with = |ext: &str| {
+        let mut p = stem.as_os_str().to_owned();
+        p.push(ext);
+        PathBuf::from(p)
+    };
+    let svg = with(".svg");
     draw(
         SVGBackend::new(&svg, SIZE).into_drawing_area(),
         title,
@@ -199,7 +231,7 @@ pub(crate) fn chart(
         lines,
     )
     .map_err(|e| plot_err(&svg, e))?;
-    let png = stem.with_extension("png");
+    let png = with(".png");
     draw(
         BitMapBackend::new(&png, SIZE).into_drawing_area(),
         title,
@@ -213,9 +245,10 @@ pub(crate) fn chart(
 
 /// Writes the run's plots into `dir` and returns the files written.
 pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+    std::fs::create_dir_all(dir).map_err(|e| Error::Output {
         path: dir.to_path_buf(),
-        source,
+        what: "the plot folder",
+        message: e.to_string(),
     })?;
     let mut files = Vec::new();
     for (j, joint) in model.joints.iter().enumerate() {
@@ -225,7 +258,7 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             _ => ("torque (N·m)", "torque"),
         };
         if joint.kind != JointKind::Fixed {
-            let stem = dir.join(format!("{}_effort", joint.name));
+            let stem = dir.join(format!("{}_effort", file_name(&joint.name)));
             let mut lines = vec![Line {
                 label: format!("{} simulated", joint.name),
                 x: &data.t,
@@ -252,7 +285,7 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
                 &lines,
             )?);
         }
-        let stem = dir.join(format!("{}_constraint", joint.name));
+        let stem = dir.join(format!("{}_constraint", file_name(&joint.name)));
         let names = [
             "Fx (N)",
             "Fy (N)",

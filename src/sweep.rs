@@ -190,12 +190,21 @@ pub struct SweepResult {
     pub elapsed_s: f64,
 }
 
+/// The largest grid a sweep runs.
+pub const MAX_RUNS: usize = 1_000_000;
+
 fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
     let values = match (&v.values, v.from, v.to, v.steps) {
         (Some(list), None, None, None) => list.clone(),
         (None, Some(a), Some(b), Some(n)) => {
             if n == 0 {
                 return Err(Error::scenario(ctx, "steps must be at least 1"));
+            }
+            if n > MAX_RUNS {
+                return Err(Error::scenario(
+                    ctx,
+                    format!("steps = {n}: a sweep has at most {MAX_RUNS} runs"),
+                ));
             }
             if n == 1 {
                 vec![a]
@@ -310,6 +319,14 @@ impl Sweep {
                 "payload" => {
                     let lname = need(&v.link, "link")?;
                     let link = model.require_link(&lname, &ctx)?;
+                    if link == 0 {
+                        return Err(Error::scenario(
+                            &ctx,
+                            format!(
+                                "link \"{lname}\" is the fixed root: a payload on it changes no joint's load"
+                            ),
+                        ));
+                    }
                     let point = Vector3::from(v.point.unwrap_or([0.0; 3]));
                     if !point.iter().all(|x| x.is_finite()) {
                         return Err(Error::scenario(&ctx, "point has a non-finite component"));
@@ -409,11 +426,44 @@ impl Sweep {
             ));
         }
         let total: f64 = vary.iter().map(|v| v.values.len() as f64).product();
-        if total > 1e6 {
+        if total > MAX_RUNS as f64 {
             return Err(Error::scenario(
                 source,
-                format!("the grid has {total} runs; at most a million"),
+                format!("the grid has {total} runs; at most {MAX_RUNS}"),
             ));
+        }
+        // Two tables that set the same thing would silently override each other.
+        for (a, va) in vary.iter().enumerate() {
+            for (b, vb) in vary.iter().enumerate().skip(a + 1) {
+                let clash = va.name == vb.name
+                    || match (&va.parameter, &vb.parameter) {
+                        (Parameter::LinkMass { link: x }, Parameter::LinkMass { link: y }) => {
+                            x == y
+                        }
+                        (
+                            Parameter::JointOffset { joint: x, axis: i },
+                            Parameter::JointOffset { joint: y, axis: k },
+                        ) => x == y && i == k,
+                        (Parameter::TimeScale, Parameter::TimeScale) => true,
+                        _ => false,
+                    };
+                if clash {
+                    return Err(Error::scenario(
+                        format!("{source}: [[vary]] #{}", b + 1),
+                        format!(
+                            "sets the same thing as [[vary]] #{} ({}); give one table per parameter",
+                            a + 1,
+                            va.name
+                        ),
+                    ));
+                }
+            }
+            if ["run", "status", "error", "max_relative_error"].contains(&va.name.as_str()) {
+                return Err(Error::scenario(
+                    format!("{source}: [[vary]] #{}", a + 1),
+                    format!("name = \"{}\" is a column of the results already", va.name),
+                ));
+            }
         }
         Ok(Sweep {
             model: Arc::new(model),
@@ -634,9 +684,10 @@ impl Sweep {
     /// Runs every point of the grid, in parallel unless `options.jobs` is 1.
     pub fn run(&self, options: &SweepOptions) -> Result<SweepResult> {
         if let Some(d) = &options.mcap_dir {
-            std::fs::create_dir_all(d).map_err(|source| Error::Io {
+            std::fs::create_dir_all(d).map_err(|e| Error::Output {
                 path: d.clone(),
-                source,
+                what: "the run logs' folder",
+                message: e.to_string(),
             })?;
         }
         let n = self.len();
@@ -693,7 +744,7 @@ pub fn add_point_mass(link: &mut crate::model::Link, m: f64, p: &Vector3<f64>) {
 }
 
 /// The sizing columns of each joint, in CSV order: (suffix, value).
-fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 14] {
+fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 15] {
     let margin = |c: Option<crate::sizing::LimitCheck>| c.map(|c| c.margin).unwrap_or(f64::NAN);
     // A fixed joint has no effort, velocity or power: those columns stay empty.
     let m = |x: f64| if j.kind == "fixed" { f64::NAN } else { x };
@@ -710,12 +761,13 @@ fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 14] {
         ("peak_constraint_force", j.peak_constraint_force.value),
         ("peak_constraint_force_t", j.peak_constraint_force.time),
         ("peak_constraint_moment", j.peak_constraint_moment.value),
+        ("peak_constraint_moment_t", j.peak_constraint_moment.time),
         ("effort_margin", margin(j.effort_limit)),
         ("velocity_margin", margin(j.velocity_limit)),
     ]
 }
 
-const COLUMN_SUFFIXES: [&str; 14] = [
+const COLUMN_SUFFIXES: [&str; 15] = [
     "peak_effort",
     "peak_effort_t",
     "rms_effort",
@@ -728,6 +780,7 @@ const COLUMN_SUFFIXES: [&str; 14] = [
     "peak_constraint_force",
     "peak_constraint_force_t",
     "peak_constraint_moment",
+    "peak_constraint_moment_t",
     "effort_margin",
     "velocity_margin",
 ];
@@ -813,7 +866,9 @@ impl SweepResult {
                 for j in 0..self.joints.len() {
                     match &r.sizing {
                         Some(s) => rec.extend(joint_columns(&s.joints[j]).iter().map(|c| num(c.1))),
-                        None => rec.extend(std::iter::repeat_n(String::new(), 14)),
+                        None => {
+                            rec.extend(std::iter::repeat_n(String::new(), COLUMN_SUFFIXES.len()))
+                        }
                     }
                 }
                 rec
@@ -862,8 +917,17 @@ impl SweepResult {
             ("peak_constraint_force", |j| j.peak_constraint_force.value),
             ("peak_constraint_moment", |j| j.peak_constraint_moment.value),
         ];
+        let kinds: Vec<&str> = self
+            .rows
+            .iter()
+            .find_map(|r| r.sizing.as_ref())
+            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
+            .unwrap_or_default();
         for (ji, name) in self.joints.iter().enumerate() {
             for (q, get) in quantities {
+                if kinds.get(ji) == Some(&"fixed") && !q.starts_with("peak_constraint") {
+                    continue;
+                }
                 let best = self
                     .rows
                     .iter()
@@ -891,7 +955,7 @@ impl SweepResult {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "sweep: {} runs over {} ({} ok, {} exceeded a rating, {} failed)",
+            "sweep: {} run(s) over {} ({} ok, {} exceeded a rating, {} failed)",
             self.rows.len(),
             self.parameters.join(", "),
             self.rows.len() - self.failed() - self.exceeded(),
@@ -917,15 +981,21 @@ impl SweepResult {
                 .zip(&w.values)
                 .map(|(p, v)| format!("{p} = {}", short(*v)))
                 .collect();
+            let width = self.joints.iter().map(|j| j.len()).max().unwrap_or(5);
             let _ = writeln!(
                 s,
-                "  {:<12} {:<24} {:>14.6}  run {} ({})",
+                "  {:<width$} {:<24} {:>14.6}  run {} ({})",
                 w.joint,
                 w.quantity,
                 w.value,
                 w.index,
                 at.join(", ")
             );
+        }
+        for r in self.rows.iter().filter(|r| r.status == RunStatus::Exceeded) {
+            for e in r.sizing.iter().flat_map(|sz| sz.exceeded()) {
+                let _ = writeln!(s, "  run {} exceeded a rating: {e}", r.index);
+            }
         }
         for r in self.rows.iter().filter(|r| r.status == RunStatus::Failed) {
             let _ = writeln!(
@@ -939,11 +1009,13 @@ impl SweepResult {
     }
 
     /// Summary plots: per moving joint, the peak |effort| against the first parameter, one line
-    /// per combination of the others (at most five), and the joint's URDF effort rating. Returns the files written.
+    /// per combination of the others (the first nine; the title says when there are more), and
+    /// the joint's URDF effort rating. Returns the files written.
     pub fn write_plots(&self, dir: &Path) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        std::fs::create_dir_all(dir).map_err(|e| Error::Output {
             path: dir.to_path_buf(),
-            source,
+            what: "the plot folder",
+            message: e.to_string(),
         })?;
         let Some(first) = self.rows.iter().find_map(|r| r.sizing.as_ref()) else {
             return Ok(Vec::new());
@@ -975,9 +1047,11 @@ impl SweepResult {
                 xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             ];
             let rating = js.effort_limit.map(|c| [c.limit; 2]);
+            const MAX_LINES: usize = 9;
+            let shown = groups.len().min(MAX_LINES);
             let mut lines: Vec<crate::plot::Line> = groups
                 .iter()
-                .take(5)
+                .take(MAX_LINES)
                 .map(|(key, x, y)| crate::plot::Line {
                     label: if key.is_empty() {
                         format!("{} peak |effort|", js.name)
@@ -991,7 +1065,8 @@ impl SweepResult {
                     },
                     x,
                     y,
-                    markers: false,
+                    // A single point would be an invisible line.
+                    markers: x.len() == 1,
                 })
                 .collect();
             if let Some(r) = &rating {
@@ -1007,10 +1082,21 @@ impl SweepResult {
             } else {
                 "peak |torque| (N·m)"
             };
-            let stem = dir.join(format!("sweep_{}_peak_effort", js.name));
+            let stem = dir.join(format!(
+                "sweep_{}_peak_effort",
+                crate::plot::file_name(&js.name)
+            ));
             files.extend(crate::plot::chart(
                 &stem,
-                &format!("{}: peak effort over the sweep", js.name),
+                &if shown < groups.len() {
+                    format!(
+                        "{}: peak effort over the sweep (first {shown} of {} combinations)",
+                        js.name,
+                        groups.len()
+                    )
+                } else {
+                    format!("{}: peak effort over the sweep", js.name)
+                },
                 &self.parameters[0],
                 unit,
                 &lines,

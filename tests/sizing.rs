@@ -1466,3 +1466,60 @@ fn the_json_report_carries_the_sizing() {
         "--no-log wrote nothing"
     );
 }
+
+/// A URDF 1.2 joint with only ratings in its `<limit>` (no lower/upper, which 1.2 allows) is
+/// still checked against them; and a joint whose name has a dot ("slide.1") gets its own plot
+/// files, not ones cut at the dot. The slider (1 kg, along X, gravity across it) moves at
+/// q = 2t: velocity 2 m/s against the 0.5 m/s rating, effort 0 against 1 N.
+#[test]
+fn ratings_without_position_limits_and_dotted_joint_names() {
+    let urdf = r#"<?xml version="1.0"?>
+<robot name="rail" version="1.2">
+  <link name="base"/>
+  <joint name="slide.1" type="prismatic">
+    <parent link="base"/><child link="cart"/>
+    <axis xyz="1 0 0"/>
+    <limit effort="1" velocity="0.5"/>
+  </joint>
+  <link name="cart">
+    <inertial><mass value="1"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
+  </link>
+</robot>"#;
+    let text = "robot = \"rail.urdf\"\ndt = 1e-3\nduration = 0.1\n[joints.\"slide.1\"]\nmotion = \"2*t\"\n";
+    let f = kinetostat::scenario_file::ScenarioFile::parse(
+        text,
+        "rail.toml",
+        None,
+        kinetostat::scenario_file::RobotSource::Embedded(urdf, "rail.urdf"),
+    )
+    .expect("the rail scenario reads");
+    let dir = std::env::temp_dir().join(format!("kinetostat-rail-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (r, _) = report::simulate_with(
+        Arc::new(f.model),
+        f.scenario,
+        &RunOptions {
+            plot: Some(dir.clone()),
+            ..Default::default()
+        },
+    )
+    .expect("the rail runs");
+    let j = &r.sizing.joints[0];
+    let v = j.velocity_limit.expect("the velocity rating is read");
+    assert!(!v.pass && (v.peak - 2.0).abs() < 1e-12, "{v:?}");
+    assert!((v.margin - (0.5 - 2.0) / 0.5).abs() < 1e-12, "{v:?}");
+    let e = j.effort_limit.expect("the effort rating is read");
+    assert!(e.pass && e.peak < 1e-9, "{e:?}");
+    for name in [
+        "slide.1_effort.svg",
+        "slide.1_effort.png",
+        "slide.1_constraint.svg",
+        "slide.1_constraint.png",
+    ] {
+        let len = std::fs::metadata(dir.join(name))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(len > 1000, "{name}: {len} bytes");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

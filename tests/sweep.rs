@@ -1105,7 +1105,7 @@ fn cli_runs_the_worked_sweep() {
         Some(0),
         "stdout:\n{stdout}\nstderr:\n{stderr}"
     );
-    assert!(stdout.contains("12 runs"), "{stdout}");
+    assert!(stdout.contains("12 run(s)"), "{stdout}");
     // Only the two result files are written (no sweep-file `out`, no run logs).
     let mut written: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
@@ -1267,7 +1267,22 @@ fn cli_check_limits_follows_the_rows() {
 fn cli_bad_sweep_files_name_the_file_and_the_entry() {
     let dir = TempDir::new("bad");
     let good = "[[vary]]\nparameter = \"payload\"\nlink = \"member3\"\nvalues = [0.0]\n";
-    let cases: [(&str, &str, &[&str]); 7] = [
+    let cases: [(&str, &str, &[&str]); 10] = [
+        (
+            "huge_steps.toml",
+            "parameter = \"time_scale\"\nfrom = 1.0\nto = 2.0\nsteps = 9223372036854775807",
+            &["steps = 9223372036854775807", "at most 1000000 runs"],
+        ),
+        (
+            "same_parameter_twice.toml",
+            "parameter = \"payload\"\nlink = \"member3\"\nvalues = [1.0]",
+            &["sets the same thing as [[vary]] #1", "payload(member3)"],
+        ),
+        (
+            "payload_on_the_root.toml",
+            "parameter = \"payload\"\nlink = \"world\"\nname = \"p0\"\nvalues = [1.0]",
+            &["\"world\" is the fixed root"],
+        ),
         (
             "unknown_parameter.toml",
             "parameter = \"mass\"\nvalues = [1.0]",
@@ -1417,4 +1432,51 @@ fn from_parts_refuses_parameters_that_do_not_apply() {
         ..time_scale(&[])
     }];
     assert!(Sweep::from_parts(model, sc, empty, false).is_err());
+}
+
+/// `--out` naming a .json file is refused (the JSON would overwrite the CSV), and a sweep that
+/// fails before running leaves earlier results alone.
+#[test]
+fn cli_results_files_are_not_clobbered() {
+    let dir = TempDir::new("clobber");
+    let p = sweep_file(
+        dir.path(),
+        "small.toml",
+        "[[vary]]\nparameter = \"load_scale\"\nvalues = [1.0]\n",
+    );
+    let ps = p.to_str().unwrap();
+    let out = kinetostat(dir.path(), &["sweep", ps, "--out", "r.json", "--quiet"]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--out") && stderr.contains(".json"),
+        "{stderr}"
+    );
+    std::fs::write(dir.path().join("keep.csv"), "earlier results\n").unwrap();
+    let blocker = dir.path().join("not_a_dir");
+    std::fs::write(&blocker, "a file").unwrap();
+    let out = kinetostat(
+        dir.path(),
+        &[
+            "sweep",
+            ps,
+            "--out",
+            "keep.csv",
+            "--mcap-dir",
+            "not_a_dir/runs",
+            "--quiet",
+        ],
+    );
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("not_a_dir"), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("keep.csv")).unwrap(),
+        "earlier results\n",
+        "a failed sweep must not truncate the earlier results"
+    );
+    assert!(
+        !dir.path().join("keep.json").exists(),
+        "the writability check must not leave an empty JSON behind"
+    );
 }
