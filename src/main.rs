@@ -93,7 +93,7 @@ enum Command {
         /// Write the sweep's summary plots (SVG and PNG) into DIR.
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
-        /// Number of worker threads (default: one per core; 1 runs serially).
+        /// Number of worker threads (default, or 0: one per core; 1 runs serially).
         #[arg(long, short = 'j')]
         jobs: Option<usize>,
         /// Exit with a failure status if any run failed or exceeded a joint rating.
@@ -344,6 +344,8 @@ struct Progress {
     bar: Option<indicatif::ProgressBar>,
     start: std::time::Instant,
     shown: std::sync::atomic::AtomicBool,
+    /// The furthest position shown: sweep workers report out of order.
+    furthest: std::sync::atomic::AtomicU64,
 }
 
 impl Progress {
@@ -366,6 +368,7 @@ impl Progress {
             bar,
             start: std::time::Instant::now(),
             shown: AtomicBool::new(false),
+            furthest: std::sync::atomic::AtomicU64::new(0),
         }
     }
 
@@ -378,6 +381,7 @@ impl Progress {
             b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
             self.shown.store(true, Ordering::Relaxed);
         }
+        let done = self.furthest.fetch_max(done, Ordering::Relaxed).max(done);
         b.set_length(total);
         b.set_position(done);
     }

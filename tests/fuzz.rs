@@ -544,3 +544,147 @@ fn stack_child() {
         .join()
         .expect("no panic");
 }
+
+// ---------------------------------------------------------------------------------------------
+// (c) Sweep files.
+
+/// One `[[vary]]` table: a parameter (now and then unknown), settings that fit it or not, and
+/// values as a list or a range, with extreme numbers and step counts among them.
+fn vary_table() -> impl Strategy<Value = String> {
+    let parameter = prop::sample::select(vec![
+        "payload",
+        "time_scale",
+        "load_scale",
+        "link_mass",
+        "joint_offset",
+        "mass",
+    ]);
+    let link = prop::option::weighted(
+        0.6,
+        prop::sample::select(vec!["member3", "member2", "world", "gripper_d", "nowhere"]),
+    );
+    let joint = prop::option::weighted(0.3, prop::sample::select(vec!["joint_b", "weld", "x"]));
+    let axis = prop::option::weighted(
+        0.3,
+        prop::sample::select(vec!["\"x\"", "\"z\"", "\"w\"", "1"]),
+    );
+    let load = prop::option::weighted(0.2, prop::sample::select(vec!["0", "1", "2", "-1"]));
+    let point = prop::option::weighted(0.3, triple(plain_number()));
+    let name = prop::option::weighted(
+        0.1,
+        prop::sample::select(vec!["\"status\"", "\"p\"", "\"\""]),
+    );
+    let values = prop_oneof![
+        3 => prop::collection::vec(toml_number(), 0..4).prop_map(|v| format!("values = [{}]", v.join(", "))),
+        1 => (
+            plain_number(),
+            plain_number(),
+            prop::sample::select(vec!["0", "1", "3", "1000001", "4294967296", "9223372036854775807", "-2"]),
+        )
+            .prop_map(|(a, b, n)| format!("from = {a}\nto = {b}\nsteps = {n}")),
+        1 => Just(String::new()),
+    ];
+    (parameter, link, joint, axis, load, point, name, values).prop_map(
+        |(p, link, joint, axis, load, point, name, values)| {
+            let mut t = vec!["[[vary]]".to_string(), format!("parameter = \"{p}\"")];
+            t.extend(link.map(|v| format!("link = \"{v}\"")));
+            t.extend(joint.map(|v| format!("joint = \"{v}\"")));
+            t.extend(axis.map(|v| format!("axis = {v}")));
+            t.extend(load.map(|v| format!("load = {v}")));
+            t.extend(point.map(|v| format!("point = {v}")));
+            t.extend(name.map(|v| format!("name = {v}")));
+            t.push(values);
+            t.join("\n")
+        },
+    )
+}
+
+/// A `[[vary]]` table that fits its parameter, with random values (which may still be bad).
+fn fitting_vary_table() -> impl Strategy<Value = String> {
+    let values = prop::collection::vec(plain_number(), 1..4)
+        .prop_map(|v| format!("values = [{}]", v.join(", ")));
+    (0..5usize, values, triple(plain_number())).prop_map(|(k, values, point)| {
+        let head = [
+            format!("parameter = \"payload\"\nlink = \"member3\"\npoint = {point}"),
+            "parameter = \"time_scale\"".to_string(),
+            "parameter = \"load_scale\"\nload = 1".to_string(),
+            "parameter = \"link_mass\"\nlink = \"member2\"".to_string(),
+            "parameter = \"joint_offset\"\njoint = \"joint_b\"\naxis = \"z\"".to_string(),
+        ][k]
+            .clone();
+        format!("[[vary]]\n{head}\n{values}")
+    })
+}
+
+/// Mostly fitting tables, now and then anything.
+fn any_vary_table() -> impl Strategy<Value = String> {
+    prop_oneof![3 => fitting_vary_table().boxed(), 2 => vary_table().boxed()]
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// A random sweep file is read, and where it reads, run (on a shortened base run); an
+    /// error is fine, a panic or an abort is not.
+    #[test]
+    fn random_sweep_never_panics(tables in prop::collection::vec(any_vary_table(), 0..3)) {
+        let dir = std::env::temp_dir().join(format!("kinetostat-fuzz-sweep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("sweep.toml");
+        let text = format!(
+            "scenario = '{}/three_member.toml'\n{}\n",
+            ROBOTS,
+            tables.join("\n")
+        );
+        std::fs::write(&path, &text).unwrap();
+        if let Ok(mut f) = kinetostat::sweep::SweepFile::read(&path) {
+            f.sweep.scenario.dt = 1e-3;
+            f.sweep.scenario.duration = 0.01;
+            if f.sweep.len() <= 64 {
+                let _ = f.run(&kinetostat::sweep::SweepOptions {
+                    jobs: Some(1),
+                    ..Default::default()
+                });
+            }
+        }
+    }
+}
+
+/// The sweep generator reaches the runs: some random sweep files read and run.
+#[test]
+fn some_random_sweeps_read_and_run() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let strategy = prop::collection::vec(any_vary_table(), 1..3);
+    let dir = std::env::temp_dir().join(format!("kinetostat-fuzz-reach-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("sweep.toml");
+    let (n, mut read, mut ran) = (200, 0, 0);
+    for _ in 0..n {
+        let tables = strategy.new_tree(&mut runner).unwrap().current();
+        let text = format!(
+            "scenario = '{ROBOTS}/three_member.toml'\n{}\n",
+            tables.join("\n")
+        );
+        std::fs::write(&path, &text).unwrap();
+        if let Ok(mut f) = kinetostat::sweep::SweepFile::read(&path) {
+            read += 1;
+            f.sweep.scenario.dt = 1e-3;
+            f.sweep.scenario.duration = 0.01;
+            if f.sweep.len() <= 64 {
+                let r = f.run(&kinetostat::sweep::SweepOptions {
+                    jobs: Some(1),
+                    ..Default::default()
+                });
+                ran += r.is_ok_and(|r| r.rows.iter().any(|row| row.sizing.is_some())) as usize;
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    println!("of {n} random sweep files {read} read and {ran} ran a run to the end");
+    assert!(
+        read >= n / 20 && ran >= n / 40,
+        "of {n} random sweep files only {read} read and {ran} ran a run"
+    );
+}
