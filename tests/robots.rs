@@ -269,3 +269,84 @@ fn a_mimic_joint_follows_an_effort_driven_leader() {
     assert!(worst_r < 1e-12, "right finger force error {worst_r:e} N");
     assert!(worst_ref < 1e-12, "simulation vs RNEA {worst_ref:e} N");
 }
+
+/// Two pendulums hanging side by side from one base, about Y; the second mimics the first with
+/// multiplier 0.5, and both swing freely (passive). The coupling is one degree of freedom of
+/// q1: with it, E = ½ (J1 + 0.25 J2) q̇1² − g (m1 r1 cos q1 + m2 r2 cos(q1/2)) + const, which
+/// semi-implicit Euler keeps within O(dt) without drift (the bound as for the double
+/// pendulum). The coupling does no work: with no effort applied, act1 + 0.5·act2 = 0.
+fn coupled_pendulums(dt: f64) -> (f64, f64, f64, f64) {
+    let urdf = r#"<?xml version="1.0"?>
+<robot name="coupled">
+  <link name="base"/>
+  <joint name="j1" type="continuous">
+    <parent link="base"/><child link="p1"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+  </joint>
+  <link name="p1">
+    <inertial><origin xyz="0 0 -0.5"/><mass value="1"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <joint name="j2" type="continuous">
+    <parent link="base"/><child link="p2"/>
+    <origin xyz="0.5 0 1"/><axis xyz="0 1 0"/>
+    <mimic joint="j1" multiplier="0.5" offset="0"/>
+  </joint>
+  <link name="p2">
+    <inertial><origin xyz="0 0 -0.3"/><mass value="0.5"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/></inertial>
+  </link>
+</robot>"#;
+    let text = format!(
+        "robot = \"coupled.urdf\"\ndt = {dt:e}\nduration = 1.0\n[joints.j1]\npassive = true\nq0 = 0.8\n"
+    );
+    let f = ScenarioFile::parse(
+        &text,
+        "coupled.toml",
+        None,
+        kinetostat::scenario_file::RobotSource::Embedded(urdf, "coupled.urdf"),
+    )
+    .unwrap();
+    let model = Arc::new(f.model);
+    let (g, j1, j2) = (9.81, 0.25 + 0.02, 0.5 * 0.09 + 0.01);
+    let energy = |q: f64, qd: f64| {
+        0.5 * (j1 + 0.25 * j2) * qd * qd - g * (1.0 * 0.5 * q.cos() + 0.5 * 0.3 * (0.5 * q).cos())
+    };
+    let mut sim = Simulation::new(model, f.scenario).unwrap();
+    let (mut e0, mut worst_e, mut worst_q, mut worst_w) = (None, 0.0f64, 0.0f64, 0.0f64);
+    sim.run(|r| {
+        let (s1, s2) = (r.joints[0], r.joints[1]);
+        let e = energy(s1.position, s1.velocity);
+        let e0 = *e0.get_or_insert(e);
+        worst_e = worst_e.max((e - e0).abs());
+        worst_q = worst_q.max((s2.position - 0.5 * s1.position).abs());
+        worst_w = worst_w.max((r.wrenches[0].actuation + 0.5 * r.wrenches[1].actuation).abs());
+        Ok(())
+    })
+    .unwrap();
+    let scale = g * (1.0 * 0.5 + 0.5 * 0.3); // the weights times their lever arms, J
+    (worst_e, scale, worst_q, worst_w)
+}
+
+#[test]
+fn coupled_passive_pendulums_keep_their_energy() {
+    let (e1, scale, q1, w1) = coupled_pendulums(2e-4);
+    let (e2, _, q2, w2) = coupled_pendulums(1e-4);
+    println!(
+        "coupled pendulums: energy excursion {e1:.3e} J (dt = 2e-4), {e2:.3e} J (dt = 1e-4), scale {scale:.2} J; coupling residual {:.1e} rad; coupling work residual {:.1e} N*m",
+        q1.max(q2),
+        w1.max(w2)
+    );
+    let omega = (9.81f64 / 0.5).sqrt();
+    assert!(
+        e2 < 1e-4 * omega * scale,
+        "energy excursion {e2:.3e} J at dt = 1e-4"
+    );
+    let ratio = e1 / e2;
+    assert!(
+        (1.6..2.5).contains(&ratio),
+        "energy excursion ratio {ratio:.2} between dt = 2e-4 and 1e-4: not first order"
+    );
+    assert!(q1.max(q2) < 1e-12, "q2 - 0.5 q1 = {:e} rad", q1.max(q2));
+    // The actuations come from Δv/dt: rounding of q̇ (≈ 2 rad/s) over dt = 1e-4 gives about
+    // 2.2e-16·2/1e-4 ≈ 4.4e-12 rad/s², times inertias ≈ 0.3 kg·m²: ~1e-12 N·m.
+    assert!(w1.max(w2) < 1e-10, "act1 + 0.5 act2 = {:e} N*m", w1.max(w2));
+}
