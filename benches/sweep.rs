@@ -1,5 +1,6 @@
 //! A sweep of 1,000 seed runs (dt = 1e-4, 0.5 s each, logging off, no reference), serial and on
-//! every core, measured in the same run: the total time and the parallel speed-up.
+//! every core, measured in the same run: the total time and the parallel speed-up, also as the
+//! median of five back-to-back pairs.
 //!
 //! The runs differ in the magnitude of the force at D (0.5 to 1.5 times the paper's), so each
 //! is a full seed run with its sizing report.
@@ -51,6 +52,33 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // The speed-up from pairs run back to back, so that a slow spell of the machine (a shared
+    // VM's serial time alone varies by several per cent between runs) hits both halves alike.
+    let mut ratios = Vec::new();
+    for _ in 0..5 {
+        let t = std::time::Instant::now();
+        black_box(s.run(&SweepOptions::default()).unwrap());
+        let parallel = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        black_box(
+            s.run(&SweepOptions {
+                jobs: Some(1),
+                ..Default::default()
+            })
+            .unwrap(),
+        );
+        let serial = t.elapsed().as_secs_f64();
+        println!(
+            "pair: parallel {parallel:.3} s, serial {serial:.3} s, speed-up {:.3}",
+            serial / parallel
+        );
+        ratios.push(serial / parallel);
+    }
+    ratios.sort_by(f64::total_cmp);
+    println!(
+        "sweep speed-up on {cores} cores, median of 5 back-to-back pairs: {:.3}",
+        ratios[2]
+    );
 }
 
 criterion_group!(benches, bench);
