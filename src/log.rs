@@ -284,6 +284,11 @@ struct LogWriter {
     root_is_world: bool,
     stride: usize,
     messages: u64,
+    /// The per-step messages, kept between steps so their strings (frame ids, joint names)
+    /// and vectors are built once; each step only overwrites the numbers.
+    tf_msg: fm::FrameTransforms,
+    scene_msg: fm::SceneUpdate,
+    joints_msg: JointStates,
     /// Warnings found while writing (missing meshes, ...).
     pub warnings: Vec<String>,
 }
@@ -413,6 +418,9 @@ impl LogWriter {
             root_is_world: model.links[0].name == "world",
             stride: setup.stride.max(1),
             messages: 0,
+            tf_msg: fm::FrameTransforms::default(),
+            scene_msg: fm::SceneUpdate::default(),
+            joints_msg: JointStates { joints: Vec::new() },
             warnings: Vec::new(),
         };
         // The robot's geometry, once, kept forever (a zero lifetime).
@@ -566,24 +574,48 @@ impl LogWriter {
         let t = r.time;
         // /tf
         let ts = stamp(t);
-        let transforms = r
-            .link_poses
-            .iter()
-            .zip(self.link_names.iter())
-            .enumerate()
-            .filter(|(i, _)| !(*i == 0 && self.root_is_world))
-            .map(|(_, (p, name))| fm::FrameTransform {
-                timestamp: Some(ts),
-                parent_frame_id: "world".into(),
-                child_frame_id: name.clone(),
-                translation: Some(fvec(&p.translation.vector)),
-                rotation: Some(fquat(&p.rotation)),
-            })
-            .collect();
+        let mut tf_msg = std::mem::take(&mut self.tf_msg);
+        if tf_msg.transforms.is_empty() {
+            tf_msg.transforms = self
+                .link_names
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| !(*i == 0 && self.root_is_world))
+                .map(|(_, name)| fm::FrameTransform {
+                    timestamp: None,
+                    parent_frame_id: "world".into(),
+                    child_frame_id: name.clone(),
+                    translation: None,
+                    rotation: None,
+                })
+                .collect();
+        }
+        let first = usize::from(self.root_is_world);
+        for (f, p) in tf_msg.transforms.iter_mut().zip(&r.link_poses[first..]) {
+            f.timestamp = Some(ts);
+            f.translation = Some(fvec(&p.translation.vector));
+            f.rotation = Some(fquat(&p.rotation));
+        }
         let tf = self.channels.tf;
-        self.write_proto(tf, t, &fm::FrameTransforms { transforms })?;
+        let written = self.write_proto(tf, t, &tf_msg);
+        self.tf_msg = tf_msg;
+        written?;
         // /loads
-        let mut arrows = Vec::new();
+        let mut scene = std::mem::take(&mut self.scene_msg);
+        if scene.entities.is_empty() {
+            scene.entities.push(fm::SceneEntity {
+                timestamp: None,
+                frame_id: "world".into(),
+                id: "loads".into(),
+                lifetime: None,
+                frame_locked: false,
+                ..Default::default()
+            });
+        }
+        let entity = &mut scene.entities[0];
+        entity.timestamp = Some(ts);
+        let arrows = &mut entity.arrows;
+        arrows.clear();
         for l in &r.loads {
             arrows.extend(arrow(&l.point, &l.force, [0.85, 0.1, 0.1, 1.0]));
         }
@@ -595,35 +627,34 @@ impl LogWriter {
                 joint_color(k),
             ));
         }
-        let scene = fm::SceneUpdate {
-            deletions: Vec::new(),
-            entities: vec![fm::SceneEntity {
-                timestamp: Some(ts),
-                frame_id: "world".into(),
-                id: "loads".into(),
-                lifetime: None,
-                frame_locked: false,
-                arrows,
-                ..Default::default()
-            }],
-        };
         let loads = self.channels.loads;
-        self.write_proto(loads, t, &scene)?;
+        let written = self.write_proto(loads, t, &scene);
+        self.scene_msg = scene;
+        written?;
         // /joint_states
-        let joints = r
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(k, s)| JointState {
-                name: self.joints[k].2.clone(),
-                position: s.position,
-                velocity: s.velocity,
-                acceleration: s.acceleration,
-                effort: r.wrenches.get(k).map(|w| w.actuation).unwrap_or(0.0),
-            })
-            .collect();
+        let mut joints_msg =
+            std::mem::replace(&mut self.joints_msg, JointStates { joints: Vec::new() });
+        if joints_msg.joints.len() != r.joints.len() {
+            joints_msg.joints = (0..r.joints.len())
+                .map(|k| JointState {
+                    name: self.joints[k].2.clone(),
+                    position: 0.0,
+                    velocity: 0.0,
+                    acceleration: 0.0,
+                    effort: 0.0,
+                })
+                .collect();
+        }
+        for (k, (m, s)) in joints_msg.joints.iter_mut().zip(&r.joints).enumerate() {
+            m.position = s.position;
+            m.velocity = s.velocity;
+            m.acceleration = s.acceleration;
+            m.effort = r.wrenches.get(k).map(|w| w.actuation).unwrap_or(0.0);
+        }
         let js = self.channels.joint_states;
-        self.write_proto(js, t, &JointStates { joints })?;
+        let written = self.write_proto(js, t, &joints_msg);
+        self.joints_msg = joints_msg;
+        written?;
         // /wrench/<joint>, /analytic/<joint>, /error/<joint>
         for k in 0..r.wrenches.len() {
             let (kind, axis) = (self.joints[k].0, self.joints[k].1);
