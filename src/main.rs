@@ -204,7 +204,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                     // law that turns non-finite) names the scenario file it came from.
                     if let Some(file) = &scenario_path {
                         let name = file.display().to_string();
-                        if !matches!(e, Error::Interrupted { .. }) && !e.to_string().contains(&name)
+                        if !matches!(e, Error::Interrupted { .. } | Error::Output { .. })
+                            && !e.to_string().contains(&name)
                         {
                             return Err(Error::scenario(name, e.to_string()));
                         }

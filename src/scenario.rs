@@ -175,6 +175,39 @@ impl Scenario {
                 ),
             ));
         }
+        // A <mimic> pair is one degree of freedom: both prescribed (the follower along the
+        // leader's law), or both free (held together by a coupling), starting consistently.
+        for (j, joint) in model.joints.iter().enumerate() {
+            let Some(m) = joint.mimic else { continue };
+            let leader = &model.joints[m.leader].name;
+            let ctx = format!("joint \"{}\"", joint.name);
+            match (&self.drives[m.leader], &self.drives[j]) {
+                (Drive::Prescribed(_), Drive::Prescribed(_)) => {}
+                (Drive::Effort { q0: ql, v0: vl, .. }, Drive::Effort { q0: qf, v0: vf, .. }) => {
+                    let (q, v) = (m.multiplier * ql + m.offset, m.multiplier * vl);
+                    let tol = |x: f64| 1e-9 * (1.0 + x.abs());
+                    if (qf - q).abs() > tol(q) || (vf - v).abs() > tol(v) {
+                        return Err(Error::scenario(
+                            ctx,
+                            format!(
+                                "mimics joint \"{leader}\" (q = {} q_leader + {}) but starts at q0 = {qf}, v0 = {vf} instead of {q}, {v}",
+                                m.multiplier, m.offset
+                            ),
+                        ));
+                    }
+                }
+                (lead, follow) => {
+                    return Err(Error::scenario(
+                        ctx,
+                        format!(
+                            "mimics joint \"{leader}\", so both must be prescribed or both free; the leader is {} and the follower {}",
+                            lead.kind(),
+                            follow.kind()
+                        ),
+                    ));
+                }
+            }
+        }
         if !self.dt.is_finite() || self.dt <= 0.0 {
             return Err(Error::scenario(
                 "dt",

@@ -57,6 +57,9 @@ fn to_rapier_vec(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
+/// Solver passes per step when several DoF couplings share degrees of freedom.
+pub const COUPLED_SOLVER_ITERATIONS: usize = 64;
+
 /// A rotation taking +X onto `axis` (unit).
 fn align_x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
@@ -274,9 +277,19 @@ impl Simulation {
                 }
             }
         }
+        // One solver pass is exact for our constraints (no contacts, no limits) and for a
+        // single DoF coupling; several couplings sharing a dof (a gripper with many mimic
+        // fingers) are solved by Gauss-Seidel passes, which converge geometrically.
+        let couplings = multibody_joints
+            .get_multibody(multibody)
+            .map_or(0, |mb| mb.couplings().len());
         let params = IntegrationParameters {
             dt: scenario.dt,
-            num_solver_iterations: 1,
+            num_solver_iterations: if couplings > 1 {
+                COUPLED_SOLVER_ITERATIONS
+            } else {
+                1
+            },
             ..IntegrationParameters::default()
         };
         let g = scenario.gravity;

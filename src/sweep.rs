@@ -338,6 +338,10 @@ impl Sweep {
                 }
                 "time_scale" => {
                     for (j, d) in scenario.drives.iter().enumerate() {
+                        // A mimic follower of a free leader is free too: name the leader.
+                        if model.joints[j].mimic.is_some() {
+                            continue;
+                        }
                         if let Drive::Effort { .. } = d {
                             return Err(Error::scenario(
                                 &ctx,

@@ -171,8 +171,16 @@ fn a_passive_double_pendulum_keeps_its_energy() {
 /// The mimic gripper (tests/data/mimic_gripper.urdf) with the left finger driven as `drive`
 /// (a TOML line) for 1 s at dt = 1e-3: the model, the scenario, and the two finger joints.
 fn mimic_gripper(drive: &str) -> (Arc<Model>, kinetostat::scenario::Scenario, usize, usize) {
+    mimic_case("mimic_gripper.urdf", drive)
+}
+
+/// As [`mimic_gripper`], for another URDF in tests/data with the same two fingers.
+fn mimic_case(
+    urdf: &str,
+    drive: &str,
+) -> (Arc<Model>, kinetostat::scenario::Scenario, usize, usize) {
     let text = format!(
-        "robot = \"mimic_gripper.urdf\"\ndt = 1e-3\nduration = 1.0\n[joints.left_finger_joint]\n{drive}\n"
+        "robot = \"{urdf}\"\ndt = 1e-3\nduration = 1.0\n[joints.left_finger_joint]\n{drive}\n"
     );
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
     let f = ScenarioFile::parse(
@@ -349,4 +357,114 @@ fn coupled_passive_pendulums_keep_their_energy() {
     // The actuations come from Δv/dt: rounding of q̇ (≈ 2 rad/s) over dt = 1e-4 gives about
     // 2.2e-16·2/1e-4 ≈ 4.4e-12 rad/s², times inertias ≈ 0.3 kg·m²: ~1e-12 N·m.
     assert!(w1.max(w2) < 1e-10, "act1 + 0.5 act2 = {:e} N*m", w1.max(w2));
+}
+
+/// The effort-driven gripper on a wrist joint that the scenario holds still, so rapier inserts
+/// the wrist as kinematic: the coupling must work beside a kinematic joint (rapier 0.36.1
+/// panicked there; see vendor/rapier3d-f64/PATCH.md), with the same closed form as on a fixed
+/// mount (a still wrist adds no motion): act_l = F·m_l/M, act_r = −F·m_r/M.
+#[test]
+fn a_mimic_pair_works_beside_a_kinematic_joint() {
+    let (model, scenario, l, r_) =
+        mimic_case("mimic_gripper_wrist.urdf", "effort = \"2*sin(5*t)\"");
+    let wrist = model.joint_index("mount").unwrap();
+    assert!(
+        matches!(
+            scenario.drives[wrist],
+            kinetostat::scenario::Drive::Prescribed(_)
+        ),
+        "the wrist is held still, i.e. prescribed"
+    );
+    let big_m = 0.1 + 0.1;
+    let mut sim = Simulation::new(model, scenario).unwrap();
+    let (mut worst_q, mut worst_l, mut worst_r) = (0.0f64, 0.0f64, 0.0f64);
+    sim.run(|r| {
+        let force = 2.0 * (5.0 * r.time).sin();
+        worst_q = worst_q.max((r.joints[r_].position + r.joints[l].position - 0.002).abs());
+        worst_l = worst_l.max((r.wrenches[l].actuation - force * 0.1 / big_m).abs());
+        worst_r = worst_r.max((r.wrenches[r_].actuation + force * 0.1 / big_m).abs());
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "beside a kinematic wrist: coupling {worst_q:.1e} m, left {worst_l:.1e} N, right {worst_r:.1e} N"
+    );
+    // Rounding bounds as in a_mimic_joint_follows_an_effort_driven_leader.
+    assert!(worst_q < 1e-12, "q_r + q_l - 0.002 = {worst_q:e} m");
+    assert!(
+        worst_l < 1e-12 && worst_r < 1e-12,
+        "finger forces off by {worst_l:e}, {worst_r:e} N"
+    );
+}
+
+/// Two followers on one leader (multipliers −1 and 2): the leader's coordinate carries
+/// M = m_l + (−1)²·m_r + 2²·m_t = 0.1 + 0.1 + 0.8 = 1.0 kg, so q̈_l = F/M, and each finger needs
+/// its own mass times its own acceleration: m_i·c_i·F/M, with c the multipliers (1 for the
+/// leader). Two couplings sharing a dof are solved by rapier's Gauss-Seidel passes
+/// (`COUPLED_SOLVER_ITERATIONS` = 64), not exactly: measured, the coupling residual falls
+/// roughly as 1/passes (6.3e-8 m at 16, 4.0e-9 m at 64, 2.6e-10 m at 256) and the finger forces
+/// sit near 1e-10 N whatever the count. The bounds (1e-8 m on positions up to 2 m, 1e-8 N on
+/// forces up to 0.8 N) are that solver's level with a factor of a few, not rounding; the
+/// coupling's virtual work, a property of its force's direction, holds to rounding.
+#[test]
+fn two_mimic_followers_share_one_effort_driven_leader() {
+    let (model, scenario, l, r_) =
+        mimic_case("mimic_three_fingers.urdf", "effort = \"2*sin(5*t)\"");
+    let t3 = model.joint_index("third_finger_joint").unwrap();
+    let big_m = 0.1 + 0.1 + 4.0 * 0.2;
+    let mut sim = Simulation::new(model, scenario).unwrap();
+    let (mut worst_q, mut worst_f, mut worst_vw) = (0.0f64, 0.0f64, 0.0f64);
+    sim.run(|r| {
+        let force = 2.0 * (5.0 * r.time).sin();
+        let ql = r.joints[l].position;
+        worst_q = worst_q
+            .max((r.joints[r_].position - (-ql + 0.002)).abs())
+            .max((r.joints[t3].position - 2.0 * ql).abs());
+        let a = |j: usize| r.wrenches[j].actuation;
+        for (j, m, c) in [(l, 0.1, 1.0), (r_, 0.1, -1.0), (t3, 0.2, 2.0)] {
+            worst_f = worst_f.max((a(j) - m * c * force / big_m).abs());
+        }
+        worst_vw = worst_vw.max((a(l) - a(r_) + 2.0 * a(t3) - force).abs());
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "two followers: coupling {worst_q:.1e} m, finger forces {worst_f:.1e} N, virtual work {worst_vw:.1e} N"
+    );
+    assert!(worst_q < 1e-8, "coupling residual {worst_q:e} m");
+    assert!(worst_f < 1e-8, "finger force error {worst_f:e} N");
+    assert!(worst_vw < 1e-10, "virtual work residual {worst_vw:e} N");
+}
+
+/// A scenario built in code must keep a mimic pair one degree of freedom: a free leader with a
+/// prescribed follower (what `hold_still_scenario` then a changed leader gives), or a free pair
+/// starting off its coupling, is refused with the joints named.
+#[test]
+fn an_inconsistent_mimic_pair_is_refused() {
+    let (model, mut scenario, l, r_) = mimic_gripper("motion = \"0.01*sin(2*t)\"");
+    scenario.drives[l] = kinetostat::scenario::Drive::Effort {
+        effort: kinetostat::motion::TimeFunction::constant(1.0),
+        q0: 0.0,
+        v0: 0.0,
+    };
+    let err = Simulation::new(model.clone(), scenario.clone())
+        .err()
+        .expect("a free leader with a prescribed follower is refused")
+        .to_string();
+    assert!(
+        err.contains("right_finger_joint")
+            && err.contains("left_finger_joint")
+            && err.contains("both must be prescribed or both free"),
+        "{err}"
+    );
+    scenario.drives[r_] = kinetostat::scenario::Drive::Effort {
+        effort: kinetostat::motion::TimeFunction::constant(0.0),
+        q0: 0.0,
+        v0: 0.0,
+    };
+    let err = Simulation::new(model, scenario)
+        .err()
+        .expect("a follower starting off its coupling is refused")
+        .to_string();
+    assert!(err.contains("starts at q0 = 0") && err.contains("instead of 0.002"), "{err}");
 }
