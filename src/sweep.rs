@@ -826,6 +826,15 @@ pub struct Worst {
 }
 
 impl SweepResult {
+    /// Each joint's kind ("revolute", "fixed", ...), from the first finished run.
+    fn joint_kinds(&self) -> Vec<&'static str> {
+        self.rows
+            .iter()
+            .find_map(|r| r.sizing.as_ref())
+            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
+            .unwrap_or_default()
+    }
+
     /// Runs that failed.
     pub fn failed(&self) -> usize {
         self.rows
@@ -921,12 +930,7 @@ impl SweepResult {
             ("peak_constraint_force", |j| j.peak_constraint_force.value),
             ("peak_constraint_moment", |j| j.peak_constraint_moment.value),
         ];
-        let kinds: Vec<&str> = self
-            .rows
-            .iter()
-            .find_map(|r| r.sizing.as_ref())
-            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
-            .unwrap_or_default();
+        let kinds = self.joint_kinds();
         for (ji, name) in self.joints.iter().enumerate() {
             for (q, get) in quantities {
                 if kinds.get(ji) == Some(&"fixed") && !q.starts_with("peak_constraint") {
@@ -967,18 +971,7 @@ impl SweepResult {
             self.failed()
         );
         let _ = writeln!(s, "worst case per joint over the sweep:");
-        let kinds: Vec<&str> = self
-            .rows
-            .iter()
-            .find_map(|r| r.sizing.as_ref())
-            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
-            .unwrap_or_default();
         for w in self.worst() {
-            let ji = self.joints.iter().position(|j| *j == w.joint).unwrap_or(0);
-            let fixed = kinds.get(ji) == Some(&"fixed");
-            if fixed && !w.quantity.starts_with("peak_constraint") {
-                continue;
-            }
             let at: Vec<String> = self
                 .parameters
                 .iter()

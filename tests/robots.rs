@@ -466,5 +466,8 @@ fn an_inconsistent_mimic_pair_is_refused() {
         .err()
         .expect("a follower starting off its coupling is refused")
         .to_string();
-    assert!(err.contains("starts at q0 = 0") && err.contains("instead of 0.002"), "{err}");
+    assert!(
+        err.contains("starts at q0 = 0") && err.contains("instead of 0.002"),
+        "{err}"
+    );
 }
