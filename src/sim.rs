@@ -391,9 +391,17 @@ impl Simulation {
                 e.map(|(t, d)| {
                     let joint = &self.model.joints[j];
                     let l = joint.limit.expect("an excursion needs a limit");
+                    let free = matches!(self.scenario.drives[j], Drive::Effort { .. });
                     format!(
-                        "the motion of joint \"{}\" leaves its limits [{}, {}] from t = {t} s, by up to {d:.6e}",
-                        joint.name, l.lower, l.upper
+                        "the motion of joint \"{}\" leaves its limits [{}, {}] from t = {t} s, by up to {d:.6e}{}",
+                        joint.name,
+                        l.lower,
+                        l.upper,
+                        if free {
+                            " (an effort-driven or passive joint: the joint stops are not modelled)"
+                        } else {
+                            ""
+                        }
                     )
                 })
             })
@@ -523,7 +531,20 @@ impl Simulation {
                         }
                         self.disp[k] = step;
                     }
-                    (Drive::Effort { .. }, Some(k)) => self.qd[j] = v[k],
+                    (Drive::Effort { .. }, Some(k)) => {
+                        self.qd[j] = v[k];
+                        // A free joint past its <limit>: the joint stops are not modelled, so
+                        // the user is told (as a warning, whatever the limit policy).
+                        let q = self.curr.q[j];
+                        if let Some(l) = self.model.joints[j].limit {
+                            let beyond = (l.lower - q).max(q - l.upper);
+                            if beyond > 1e-12 * (1.0 + l.upper.abs().max(l.lower.abs())) {
+                                self.limit_excursions.resize(self.model.joints.len(), None);
+                                let e = self.limit_excursions[j].get_or_insert((t, beyond));
+                                e.1 = e.1.max(beyond);
+                            }
+                        }
+                    }
                     _ => {
                         self.qd[j] = 0.0;
                         self.qdd[j] = 0.0;

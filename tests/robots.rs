@@ -471,3 +471,28 @@ fn an_inconsistent_mimic_pair_is_refused() {
         "{err}"
     );
 }
+
+/// A free joint that moves past its `<limit>` is reported (the stops are not modelled): the
+/// pushed finger of the mimic gripper passes +0.05 m once 2(t − sin(5t)/5) > 0.05, i.e. near
+/// t = 0.1843 s (q̈_l = F/M integrated twice, F = 2 sin 5t, M = 0.2 kg).
+#[test]
+fn a_free_joint_past_its_limits_is_reported() {
+    let (model, scenario, _, _) = mimic_gripper("effort = \"2*sin(5*t)\"");
+    let report = kinetostat::report::simulate(model, scenario, &[]).unwrap();
+    let w: Vec<&String> = report
+        .warnings
+        .iter()
+        .filter(|w| w.contains("\"left_finger_joint\" leaves its limits [-0.05, 0.05]"))
+        .collect();
+    assert_eq!(w.len(), 1, "{:?}", report.warnings);
+    assert!(w[0].contains("joint stops are not modelled"), "{}", w[0]);
+    let t: f64 = w[0]
+        .split("from t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect("the warning gives the time");
+    // Closed form: 2(t − sin(5t)/5) = 0.05 at t = 0.18430 s; the step after it at dt = 1e-3,
+    // with the first-order integrator's lag of a few steps.
+    assert!((0.184..0.19).contains(&t), "first outside at t = {t} s");
+}
