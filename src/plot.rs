@@ -251,6 +251,24 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
         message: e.to_string(),
     })?;
     let mut files = Vec::new();
+    // Distinct file names even when two joint names differ only in characters that are not
+    // safe in a file name ("arm/tilt" and "arm_tilt").
+    let mut used = std::collections::HashSet::new();
+    let stems: Vec<String> = model
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| {
+            let base = file_name(&joint.name);
+            if used.insert(base.clone()) {
+                base
+            } else {
+                let unique = format!("{base}_{j}");
+                used.insert(unique.clone());
+                unique
+            }
+        })
+        .collect();
     for (j, joint) in model.joints.iter().enumerate() {
         let (unit, what) = match joint.kind {
             JointKind::Fixed => ("", ""),
@@ -258,7 +276,7 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             _ => ("torque (N·m)", "torque"),
         };
         if joint.kind != JointKind::Fixed {
-            let stem = dir.join(format!("{}_effort", file_name(&joint.name)));
+            let stem = dir.join(format!("{}_effort", stems[j]));
             let mut lines = vec![Line {
                 label: format!("{} simulated", joint.name),
                 x: &data.t,
@@ -285,7 +303,7 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
                 &lines,
             )?);
         }
-        let stem = dir.join(format!("{}_constraint", file_name(&joint.name)));
+        let stem = dir.join(format!("{}_constraint", stems[j]));
         let names = [
             "Fx (N)",
             "Fy (N)",

@@ -452,13 +452,22 @@ impl Sweep {
                         _ => false,
                     };
                 if clash {
-                    return Err(Error::scenario(
-                        format!("{source}: [[vary]] #{}", b + 1),
+                    let what = if va.name == vb.name {
+                        format!(
+                            "has the same column name as [[vary]] #{} ({}): give one of them name = \"...\" (or, if both set the same thing, keep one table)",
+                            a + 1,
+                            va.name
+                        )
+                    } else {
                         format!(
                             "sets the same thing as [[vary]] #{} ({}); give one table per parameter",
                             a + 1,
                             va.name
-                        ),
+                        )
+                    };
+                    return Err(Error::scenario(
+                        format!("{source}: [[vary]] #{}", b + 1),
+                        what,
                     ));
                 }
             }

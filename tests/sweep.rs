@@ -1276,7 +1276,7 @@ fn cli_bad_sweep_files_name_the_file_and_the_entry() {
         (
             "same_parameter_twice.toml",
             "parameter = \"payload\"\nlink = \"member3\"\nvalues = [1.0]",
-            &["sets the same thing as [[vary]] #1", "payload(member3)"],
+            &["same column name as [[vary]] #1", "payload(member3)"],
         ),
         (
             "payload_on_the_root.toml",
