@@ -303,33 +303,29 @@ impl TimeFunction {
     }
 
     fn eval_k(&self, k: usize, t: f64) -> Result<f64> {
-        if self.time_scale != 1.0 {
-            let base = self
-                .eval_base(k, t / self.time_scale)
-                .map_err(|e| match e {
-                    // Say the run's time, not the scaled one.
-                    Error::Expression {
-                        expression,
-                        message,
-                        ..
-                    } => Error::Expression {
-                        expression,
-                        context: self.at(t),
-                        message,
-                    },
-                    other => other,
-                })?;
-            return Ok(match k {
-                0 => self.scale * base + self.offset,
-                1 => self.scale * base / self.time_scale,
-                _ => self.scale * base / (self.time_scale * self.time_scale),
-            });
-        }
-        let base = self.eval_base(k, t)?;
-        Ok(if k == 0 {
-            self.scale * base + self.offset
+        let ts = self.time_scale;
+        let base = if ts == 1.0 {
+            self.eval_base(k, t)?
         } else {
-            self.scale * base
+            self.eval_base(k, t / ts).map_err(|e| match e {
+                // Say the run's time, not the scaled one.
+                Error::Expression {
+                    expression,
+                    message,
+                    ..
+                } => Error::Expression {
+                    expression,
+                    context: self.at(t),
+                    message,
+                },
+                other => other,
+            })?
+        };
+        // d/dt of base(t / ts) brings a factor 1/ts per derivative (exact for ts = 1).
+        Ok(match k {
+            0 => self.scale * base + self.offset,
+            1 => self.scale * base / ts,
+            _ => self.scale * base / (ts * ts),
         })
     }
 

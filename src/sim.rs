@@ -247,9 +247,7 @@ impl Simulation {
             }
             // A <mimic> joint whose leader moves freely is held to q = m·q_leader + o by a
             // holonomic coupling of the two generalized coordinates (rapier's velocity-level
-            // equality constraint). Our joints move along their local X axis: spatial axis 0
-            // for a translation, 3 for a rotation.
-            let spatial_axis = |k: JointKind| if k == JointKind::Prismatic { 0 } else { 3 };
+            // equality constraint), along the axes `coordinate` reads.
             for (j, joint) in model.joints.iter().enumerate() {
                 let Some(m) = joint.mimic else { continue };
                 let leader = &model.joints[m.leader];
@@ -259,10 +257,10 @@ impl Simulation {
                     mb.add_dof_coupling(MultibodyDofCoupling {
                         link1: mb_link[leader.child],
                         dof1: 0,
-                        axis1: spatial_axis(leader.kind),
+                        axis1: coordinate_axis(leader.kind),
                         link2: mb_link[joint.child],
                         dof2: 0,
-                        axis2: spatial_axis(joint.kind),
+                        axis2: coordinate_axis(joint.kind),
                         coeff: m.multiplier,
                         offset: m.offset,
                     });
@@ -506,23 +504,19 @@ impl Simulation {
                         self.qd[j] = qd;
                         self.qdd[j] = qdd;
                         let q_next = law.value(t_next)?;
-                        if let Some(l) = self.model.joints[j].limit {
-                            let beyond = (l.lower - q_next).max(q_next - l.upper);
-                            if beyond > 1e-12 * (1.0 + l.upper.abs().max(l.lower.abs())) {
-                                let joint = &self.model.joints[j];
-                                if self.scenario.limit_policy == LimitPolicy::Error {
-                                    return Err(Error::scenario(
-                                        format!("motion of joint \"{}\"", joint.name),
-                                        format!(
-                                            "leaves its limits [{}, {}] at t = {t_next} s (q = {q_next})",
-                                            l.lower, l.upper
-                                        ),
-                                    ));
-                                }
-                                self.limit_excursions.resize(self.model.joints.len(), None);
-                                let e = self.limit_excursions[j].get_or_insert((t_next, beyond));
-                                e.1 = e.1.max(beyond);
+                        let joint = &self.model.joints[j];
+                        if let (Some(beyond), Some(l)) = (limit_excess(joint, q_next), joint.limit)
+                        {
+                            if self.scenario.limit_policy == LimitPolicy::Error {
+                                return Err(Error::scenario(
+                                    format!("motion of joint \"{}\"", joint.name),
+                                    format!(
+                                        "leaves its limits [{}, {}] at t = {t_next} s (q = {q_next})",
+                                        l.lower, l.upper
+                                    ),
+                                ));
                             }
+                            record_excursion(&mut self.limit_excursions, nj, j, t_next, beyond);
                         }
                         let step = q_next - self.curr.q[j];
                         v[k] = step / dt;
@@ -535,14 +529,8 @@ impl Simulation {
                         self.qd[j] = v[k];
                         // A free joint past its <limit>: the joint stops are not modelled, so
                         // the user is told (as a warning, whatever the limit policy).
-                        let q = self.curr.q[j];
-                        if let Some(l) = self.model.joints[j].limit {
-                            let beyond = (l.lower - q).max(q - l.upper);
-                            if beyond > 1e-12 * (1.0 + l.upper.abs().max(l.lower.abs())) {
-                                self.limit_excursions.resize(self.model.joints.len(), None);
-                                let e = self.limit_excursions[j].get_or_insert((t, beyond));
-                                e.1 = e.1.max(beyond);
-                            }
+                        if let Some(beyond) = limit_excess(&self.model.joints[j], self.curr.q[j]) {
+                            record_excursion(&mut self.limit_excursions, nj, j, t, beyond);
                         }
                     }
                     _ => {
@@ -695,11 +683,37 @@ impl Simulation {
     }
 }
 
-/// A 1-dof joint's coordinate from rapier's joint state (our joints move along local X).
+/// How far `q` lies outside the joint's `<limit>` range, when it does (beyond rounding).
+fn limit_excess(joint: &crate::model::Joint, q: f64) -> Option<f64> {
+    let l = joint.limit?;
+    let beyond = (l.lower - q).max(q - l.upper);
+    (beyond > 1e-12 * (1.0 + l.upper.abs().max(l.lower.abs()))).then_some(beyond)
+}
+
+/// Notes that joint `j` (of `nj`) is `beyond` outside its limits at `t`: the first time and the
+/// largest excursion are kept.
+fn record_excursion(
+    excursions: &mut Vec<Option<(f64, f64)>>,
+    nj: usize,
+    j: usize,
+    t: f64,
+    beyond: f64,
+) {
+    excursions.resize(nj, None);
+    let e = excursions[j].get_or_insert((t, beyond));
+    e.1 = e.1.max(beyond);
+}
+
+/// The spatial axis (0..6, linear then angular) of rapier's joint coordinates along which a
+/// 1-dof joint moves: our joints move along their local X.
+fn coordinate_axis(kind: JointKind) -> usize {
+    if kind == JointKind::Prismatic { 0 } else { 3 }
+}
+
+/// A 1-dof joint's coordinate from rapier's joint state.
 fn coordinate(joint: &MultibodyJoint, kind: JointKind) -> f64 {
     match kind {
         JointKind::Fixed => 0.0,
-        JointKind::Revolute | JointKind::Continuous => joint.coords()[3],
-        JointKind::Prismatic => joint.coords()[0],
+        _ => joint.coords()[coordinate_axis(kind)],
     }
 }

@@ -194,24 +194,20 @@ impl Sizing {
                     "no <limit effort/velocity>".to_string()
                 }
             } else {
-                let mut parts = Vec::new();
-                if let Some(c) = j.effort_limit {
-                    parts.push(format!(
-                        "effort {} {} ({:+.1}%)",
-                        if c.pass { "PASS" } else { "FAIL" },
-                        c.limit,
-                        100.0 * c.margin
-                    ));
-                }
-                if let Some(c) = j.velocity_limit {
-                    parts.push(format!(
-                        "velocity {} {} ({:+.1}%)",
-                        if c.pass { "PASS" } else { "FAIL" },
-                        c.limit,
-                        100.0 * c.margin
-                    ));
-                }
-                parts.join(", ")
+                [("effort", j.effort_limit), ("velocity", j.velocity_limit)]
+                    .into_iter()
+                    .filter_map(|(what, c)| {
+                        c.map(|c| {
+                            format!(
+                                "{what} {} {} ({:+.1}%)",
+                                if c.pass { "PASS" } else { "FAIL" },
+                                c.limit,
+                                100.0 * c.margin
+                            )
+                        })
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
             };
             if j.kind == "fixed" {
                 let _ = writeln!(
