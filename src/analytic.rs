@@ -201,6 +201,7 @@ impl SeedArm {
             force_world: fw,
             torque_world: tw,
             actuation: act,
+            limit: 0.0,
         };
         let id = Rotation3::identity();
         let wa = mk(f_a, t_a, &rx, (rx.transpose() * t_a).x);

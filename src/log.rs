@@ -671,6 +671,7 @@ impl LogWriter {
                     force_world: s.force_world - e.force_world,
                     torque_world: s.torque_world - e.torque_world,
                     actuation: s.actuation - e.actuation,
+                    limit: s.limit - e.limit,
                 };
                 if let (Some(ca), Some(ce)) = (self.channels.analytic[j], self.channels.error[j]) {
                     self.write_proto(ca, t, &Wrench::new(e, kind, &axis))?;

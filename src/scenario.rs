@@ -278,6 +278,19 @@ impl Scenario {
                         "is not finite",
                     ));
                 }
+                // A free joint stops at its limits, so it must start between them.
+                if let Some(l) = joint.limit {
+                    let tol = 1e-12 * (1.0 + l.lower.abs().max(l.upper.abs()));
+                    if *q0 < l.lower - tol || *q0 > l.upper + tol {
+                        return Err(Error::scenario(
+                            format!("initial state of joint \"{}\"", joint.name),
+                            format!(
+                                "q0 = {q0} lies outside its limits [{}, {}], where its joint stops would hold it",
+                                l.lower, l.upper
+                            ),
+                        ));
+                    }
+                }
                 let child = &model.links[joint.child];
                 if subtree_mass(model, joint.child) == 0.0 {
                     return Err(Error::scenario(

@@ -144,9 +144,15 @@ pub struct Simulation {
     force_pipeline: bool,
     /// Per-dof displacement of the step, for the kinematic path.
     disp: Vec<f64>,
+    /// Per-dof acceleration of the prescribed joints at t_n (the laws' q̈), handed to rapier.
+    kin_acc: Vec<f64>,
     /// Per joint: the first time a prescribed motion left the joint's limits, and the largest
     /// excursion beyond them.
     limit_excursions: Vec<Option<(f64, f64)>>,
+    /// The joint stops: free joints with a `<limit>`, and the DoF couplings they must keep.
+    stops: Stops,
+    /// Per joint: the stop's generalized force over the step just taken (N·m or N).
+    stop_force: Vec<f64>,
 }
 
 impl Simulation {
@@ -320,9 +326,13 @@ impl Simulation {
             kinematic_only: false,
             force_pipeline: false,
             disp: Vec::new(),
+            kin_acc: Vec::new(),
             limit_excursions: Vec::new(),
+            stops: Stops::default(),
+            stop_force: vec![0.0; model.joints.len()],
             scenario,
         };
+        sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof);
         // Initial joint positions (t = 0).
         let mut q0 = vec![0.0; sim.model.joints.len()];
         for (j, d) in sim.scenario.drives.iter().enumerate() {
@@ -389,17 +399,9 @@ impl Simulation {
                 e.map(|(t, d)| {
                     let joint = &self.model.joints[j];
                     let l = joint.limit.expect("an excursion needs a limit");
-                    let free = matches!(self.scenario.drives[j], Drive::Effort { .. });
                     format!(
-                        "the motion of joint \"{}\" leaves its limits [{}, {}] from t = {t} s, by up to {d:.6e}{}",
-                        joint.name,
-                        l.lower,
-                        l.upper,
-                        if free {
-                            " (an effort-driven or passive joint: the joint stops are not modelled)"
-                        } else {
-                            ""
-                        }
+                        "the motion of joint \"{}\" leaves its limits [{}, {}] from t = {t} s, by up to {d:.6e}",
+                        joint.name, l.lower, l.upper,
                     )
                 })
             })
@@ -520,6 +522,10 @@ impl Simulation {
                         }
                         let step = q_next - self.curr.q[j];
                         v[k] = step / dt;
+                        if self.kin_acc.len() <= k {
+                            self.kin_acc.resize(k + 1, 0.0);
+                        }
+                        self.kin_acc[k] = qdd;
                         if self.disp.len() <= k {
                             self.disp.resize(k + 1, 0.0);
                         }
@@ -527,11 +533,6 @@ impl Simulation {
                     }
                     (Drive::Effort { .. }, Some(k)) => {
                         self.qd[j] = v[k];
-                        // A free joint past its <limit>: the joint stops are not modelled, so
-                        // the user is told (as a warning, whatever the limit policy).
-                        if let Some(beyond) = limit_excess(&self.model.joints[j], self.curr.q[j]) {
-                            record_excursion(&mut self.limit_excursions, nj, j, t, beyond);
-                        }
                     }
                     _ => {
                         self.qd[j] = 0.0;
@@ -586,6 +587,19 @@ impl Simulation {
             mb.apply_displacements(&self.disp);
             mb.forward_kinematics(&self.bodies, false);
         } else {
+            {
+                // The prescribed joints' accelerations, which rapier's patched multibody puts
+                // into the free dofs' bias (the −M_fk·q̈_k of a moving base).
+                let mb = self
+                    .multibody_joints
+                    .get_multibody_mut(self.multibody)
+                    .expect("multibody");
+                self.kin_acc.resize(mb.ndofs(), 0.0);
+                let mut a = mb.kinematic_accelerations_mut();
+                for (k, x) in self.kin_acc.iter().enumerate() {
+                    a[k] = *x;
+                }
+            }
             self.pipeline.step(
                 self.gravity,
                 &self.params,
@@ -601,6 +615,20 @@ impl Simulation {
                 &(),
                 &(),
             );
+            let mb = self
+                .multibody_joints
+                .get_multibody_mut(self.multibody)
+                .expect("multibody");
+            self.stops
+                .enforce(mb, &self.bodies, &self.curr.q, dt, &mut self.stop_force)
+                .map_err(|message| Error::Diverged {
+                    step: n,
+                    time: t,
+                    message,
+                })?;
+            if self.stops.moved {
+                mb.update_rigid_bodies(&mut self.bodies, true);
+            }
         }
         // Effort joints: rapier's own acceleration over the step, (v_{n+1} - v_n) / dt.
         {
@@ -645,6 +673,11 @@ impl Simulation {
                 &self.applied,
                 &mut self.result.wrenches,
             );
+            // The stop's part of the axial component is its own, not the motor's.
+            for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {
+                w.actuation -= s;
+                w.limit = *s;
+            }
         }
         let finite = self.result.joints.iter().all(|s| {
             s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite()
@@ -715,5 +748,219 @@ fn coordinate(joint: &MultibodyJoint, kind: JointKind) -> f64 {
     match kind {
         JointKind::Fixed => 0.0,
         _ => joint.coords()[coordinate_axis(kind)],
+    }
+}
+
+/// One free joint's stop: the `<limit>` of an effort-driven or passive joint.
+#[derive(Clone, Copy, Debug)]
+struct Stop {
+    joint: usize,
+    dof: usize,
+    lower: f64,
+    upper: f64,
+}
+
+/// The joint stops of the free joints, enforced after rapier's step as inelastic, speculative
+/// velocity constraints (see [`Stops::enforce`]).
+#[derive(Clone, Debug, Default)]
+struct Stops {
+    stops: Vec<Stop>,
+    /// The DoF couplings (leader dof, follower dof, multiplier) a stop impulse must keep.
+    couplings: Vec<(usize, usize, f64)>,
+    /// Whether the last `enforce` changed the multibody's state.
+    moved: bool,
+    /// Active stops (index into `stops`) and the sign their impulse must have.
+    active: Vec<(usize, f64)>,
+    v_star: Vec<f64>,
+    v_new: Vec<f64>,
+    responses: Vec<nalgebra::DVector<f64>>,
+}
+
+/// The most active-set passes a step's stop solve may take.
+const STOP_PASSES: usize = 32;
+
+impl Stops {
+    fn new(model: &Model, scenario: &Scenario, dof: &[Option<usize>]) -> Stops {
+        let mut s = Stops::default();
+        for (j, joint) in model.joints.iter().enumerate() {
+            if let (Drive::Effort { .. }, Some(k), Some(l)) =
+                (&scenario.drives[j], dof[j], joint.limit)
+            {
+                s.stops.push(Stop {
+                    joint: j,
+                    dof: k,
+                    lower: l.lower,
+                    upper: l.upper,
+                });
+            }
+            if let Some(m) = joint.mimic {
+                if let (Drive::Effort { .. }, Drive::Effort { .. }, Some(kl), Some(kf)) = (
+                    &scenario.drives[m.leader],
+                    &scenario.drives[j],
+                    dof[m.leader],
+                    dof[j],
+                ) {
+                    s.couplings.push((kl, kf, m.multiplier));
+                }
+            }
+        }
+        s
+    }
+
+    /// Where stop `s` would take joint velocity `v` (from `q` over `dt`): `None` inside its
+    /// limits, else the velocity that lands the joint on the limit it would pass and the sign
+    /// the stop's impulse must have (a stop only pushes).
+    fn violation(s: &Stop, q: f64, v: f64, dt: f64) -> Option<(f64, f64)> {
+        let next = q + dt * v;
+        if next > s.upper {
+            Some(((s.upper - q).max(0.0) / dt, -1.0))
+        } else if next < s.lower {
+            Some(((s.lower - q).min(0.0) / dt, 1.0))
+        } else {
+            None
+        }
+    }
+
+    /// Enforces the stops on the step rapier just took from the joint positions `q` (at t_n).
+    ///
+    /// rapier's step gave the velocities `v*` and positions `q + dt·v*` (semi-implicit Euler).
+    /// Every stopped joint `j` that `v*` would take past a limit gets the velocity that lands it
+    /// exactly on the limit (zero once it rests there: the stop is inelastic), through a
+    /// generalized impulse `λ_j` along its dof; every DoF coupling keeps its velocity. The
+    /// impulses solve `R A⁻¹ Rᵀ λ = b` (R: the rows of the active stops and the couplings, A:
+    /// rapier's augmented mass of the step, b: the velocity changes wanted), with an active set
+    /// that drops a stop whose impulse would pull and adds one the new velocities would pass.
+    /// The velocities become `v* + A⁻¹ Rᵀ λ` and the positions move by `dt` times the change,
+    /// which is the step rapier would have taken with the impulses applied. The stop's
+    /// generalized force over the step, `λ_j / dt`, goes to `force[j]`.
+    fn enforce(
+        &mut self,
+        mb: &mut Multibody,
+        bodies: &RigidBodySet,
+        q: &[f64],
+        dt: f64,
+        force: &mut [f64],
+    ) -> std::result::Result<(), String> {
+        force.fill(0.0);
+        self.moved = false;
+        if self.stops.is_empty() {
+            return Ok(());
+        }
+        let n = mb.ndofs();
+        self.v_star.clear();
+        self.v_star.extend(mb.generalized_velocity().iter());
+        self.active.clear();
+        for (i, s) in self.stops.iter().enumerate() {
+            if let Some((_, sign)) = Self::violation(s, q[s.joint], self.v_star[s.dof], dt) {
+                self.active.push((i, sign));
+            }
+        }
+        if self.active.is_empty() {
+            return Ok(());
+        }
+        let mut lambda = nalgebra::DVector::<f64>::zeros(0);
+        let mut solved = false;
+        for _ in 0..STOP_PASSES {
+            let rows = self.active.len() + self.couplings.len();
+            // A⁻¹ Rᵀ, one column per row.
+            self.responses
+                .resize_with(rows, || nalgebra::DVector::zeros(n));
+            for (r, resp) in self.responses.iter_mut().enumerate().take(rows) {
+                resp.resize_vertically_mut(n, 0.0);
+                resp.fill(0.0);
+                if r < self.active.len() {
+                    resp[self.stops[self.active[r].0].dof] = 1.0;
+                } else {
+                    let (kl, kf, m) = self.couplings[r - self.active.len()];
+                    resp[kf] = 1.0;
+                    resp[kl] -= m;
+                }
+                mb.solve_augmented_mass(resp);
+            }
+            let row_dot = |r: usize, x: &nalgebra::DVector<f64>| -> f64 {
+                if r < self.active.len() {
+                    x[self.stops[self.active[r].0].dof]
+                } else {
+                    let (kl, kf, m) = self.couplings[r - self.active.len()];
+                    x[kf] - m * x[kl]
+                }
+            };
+            let mut d = nalgebra::DMatrix::<f64>::zeros(rows, rows);
+            let mut b = nalgebra::DVector::<f64>::zeros(rows);
+            for a in 0..rows {
+                for c in 0..rows {
+                    d[(a, c)] = row_dot(a, &self.responses[c]);
+                }
+                if a < self.active.len() {
+                    let s = &self.stops[self.active[a].0];
+                    let target = Self::violation(s, q[s.joint], self.v_star[s.dof], dt)
+                        .map_or(self.v_star[s.dof], |(t, _)| t);
+                    // At the limit the joint may not go on; at rest beyond it (rounding) it stays.
+                    b[a] = target - self.v_star[s.dof];
+                }
+            }
+            lambda = match d.clone().lu().solve(&b) {
+                Some(x) if x.iter().all(|v| v.is_finite()) => x,
+                _ => d
+                    .svd(true, true)
+                    .solve(&b, 1e-14)
+                    .map_err(|e| format!("the joint stops' impulses could not be solved: {e}"))?,
+            };
+            // A stop that would pull lets go.
+            let pulling = (0..self.active.len())
+                .filter(|&a| lambda[a] * self.active[a].1 < 0.0)
+                .max_by(|&a, &c| {
+                    (lambda[a] * self.active[a].1)
+                        .abs()
+                        .total_cmp(&(lambda[c] * self.active[c].1).abs())
+                });
+            if let Some(a) = pulling {
+                self.active.remove(a);
+                if self.active.is_empty() {
+                    return Ok(());
+                }
+                continue;
+            }
+            self.v_new.clone_from(&self.v_star);
+            for (r, resp) in self.responses.iter().enumerate().take(rows) {
+                for k in 0..n {
+                    self.v_new[k] += lambda[r] * resp[k];
+                }
+            }
+            // A stop the new velocities would pass joins.
+            let before = self.active.len();
+            for (i, s) in self.stops.iter().enumerate() {
+                if self.active.iter().any(|&(a, _)| a == i) {
+                    continue;
+                }
+                if let Some((_, sign)) = Self::violation(s, q[s.joint], self.v_new[s.dof], dt) {
+                    self.active.push((i, sign));
+                }
+            }
+            if self.active.len() == before {
+                solved = true;
+                break;
+            }
+        }
+        if !solved {
+            return Err(format!(
+                "the joint stops' active set did not settle in {STOP_PASSES} passes"
+            ));
+        }
+        for (a, &(i, _)) in self.active.iter().enumerate() {
+            force[self.stops[i].joint] = lambda[a] / dt;
+        }
+        let mut disp = vec![0.0; n];
+        {
+            let mut v = mb.generalized_velocity_mut();
+            for k in 0..n {
+                disp[k] = dt * (self.v_new[k] - self.v_star[k]);
+                v[k] = self.v_new[k];
+            }
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(bodies, false);
+        self.moved = true;
+        Ok(())
     }
 }

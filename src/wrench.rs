@@ -45,8 +45,13 @@ pub struct JointWrench {
     /// The moment about the joint origin in world axes (N·m).
     pub torque_world: Vector3<f64>,
     /// The actuation: the component along the joint's motion axis (torque for a rotational
-    /// joint, force for a prismatic joint; zero for a fixed joint).
+    /// joint, force for a prismatic joint; zero for a fixed joint), less the joint stop's part.
     pub actuation: f64,
+    /// The joint stop's part of the component along the axis (N·m or N): what the stop at a
+    /// `<limit>` of a free joint exerts while the joint rests against it, or the impulse of an
+    /// impact divided by the step. Zero away from the stops and for prescribed joints. The
+    /// whole axial component is `actuation + limit`.
+    pub limit: f64,
 }
 
 impl JointWrench {
@@ -188,6 +193,7 @@ pub fn reactions(
             force_world: f,
             torque_world: tau,
             actuation,
+            limit: 0.0,
         };
     }
 }

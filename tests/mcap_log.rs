@@ -1287,6 +1287,7 @@ fn values_equal_the_in_memory_run() {
                         force_world: s.force_world - e.force_world,
                         torque_world: s.torque_world - e.torque_world,
                         actuation: s.actuation - e.actuation,
+                        limit: s.limit - e.limit,
                     }
                 }
                 _ => panic!("unexpected topic {topic}"),

@@ -369,6 +369,7 @@ fn pendulum_by_hand(q: f64, qd: f64, qdd: f64) -> (Matrix3<f64>, JointWrench, [f
         force_world: force,
         torque_world: moment,
         actuation: k.dot(&moment),
+        limit: 0.0,
     };
     // Lagrange with J as written (10 digits), and with J from the copied tensor.
     let gravity_term = 0.6 * m * G * (0.25 * q.cos() - 0.3 * q.sin());
@@ -480,6 +481,7 @@ fn double_pendulum_by_hand(
         force_world: f,
         torque_world: m,
         actuation: k.dot(&m),
+        limit: 0.0,
     };
     (
         [rot1, rot2],

@@ -171,16 +171,21 @@ fn a_passive_double_pendulum_keeps_its_energy() {
 /// The mimic gripper (tests/data/mimic_gripper.urdf) with the left finger driven as `drive`
 /// (a TOML line) for 1 s at dt = 1e-3: the model, the scenario, and the two finger joints.
 fn mimic_gripper(drive: &str) -> (Arc<Model>, kinetostat::scenario::Scenario, usize, usize) {
-    mimic_case("mimic_gripper.urdf", drive)
+    mimic_case("mimic_gripper.urdf", drive, 1.0)
 }
+
+/// How long the effort-driven gripper cases run: the pushed finger (q_l = 2(t − sin(5t)/5))
+/// reaches its stop at +0.05 m at t = 0.1843 s, and these cases test the coupling alone.
+const BEFORE_THE_STOP: f64 = 0.18;
 
 /// As [`mimic_gripper`], for another URDF in tests/data with the same two fingers.
 fn mimic_case(
     urdf: &str,
     drive: &str,
+    duration: f64,
 ) -> (Arc<Model>, kinetostat::scenario::Scenario, usize, usize) {
     let text = format!(
-        "robot = \"{urdf}\"\ndt = 1e-3\nduration = 1.0\n[joints.left_finger_joint]\n{drive}\n"
+        "robot = \"{urdf}\"\ndt = 1e-3\nduration = {duration}\n[joints.left_finger_joint]\n{drive}\n"
     );
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
     let f = ScenarioFile::parse(
@@ -234,7 +239,11 @@ fn a_mimic_joint_follows_its_leader() {
 /// q̇_l(t_n) = Σ q̈ dt exactly on the samples, so q̈ (Δv/dt) equals F(t_n)/M to rounding.
 #[test]
 fn a_mimic_joint_follows_an_effort_driven_leader() {
-    let (model, scenario, l, r_) = mimic_gripper("effort = \"2*sin(5*t)\"");
+    let (model, scenario, l, r_) = mimic_case(
+        "mimic_gripper.urdf",
+        "effort = \"2*sin(5*t)\"",
+        BEFORE_THE_STOP,
+    );
     let (m_l, m_r, mult) = (0.1, 0.1, -1.0);
     let big_m = m_l + mult * mult * m_r;
     let gravity = scenario.gravity;
@@ -264,7 +273,7 @@ fn a_mimic_joint_follows_an_effort_driven_leader() {
         "effort-driven mimic: |q_r - (m q_l + o)| {worst_q:.2e} m, virtual work {worst_vw:.2e} N, left {worst_l:.2e} N, right {worst_r:.2e} N, vs RNEA {worst_ref:.2e} N"
     );
     assert!(
-        moved > 0.5,
+        moved > 0.04,
         "the fingers must actually move (|q_l| up to {moved} m)"
     );
     // The coupling is a velocity-level constraint solved exactly (one dof pair, direct
@@ -365,8 +374,11 @@ fn coupled_passive_pendulums_keep_their_energy() {
 /// mount (a still wrist adds no motion): act_l = F·m_l/M, act_r = −F·m_r/M.
 #[test]
 fn a_mimic_pair_works_beside_a_kinematic_joint() {
-    let (model, scenario, l, r_) =
-        mimic_case("mimic_gripper_wrist.urdf", "effort = \"2*sin(5*t)\"");
+    let (model, scenario, l, r_) = mimic_case(
+        "mimic_gripper_wrist.urdf",
+        "effort = \"2*sin(5*t)\"",
+        BEFORE_THE_STOP,
+    );
     let wrist = model.joint_index("mount").unwrap();
     assert!(
         matches!(
@@ -408,8 +420,11 @@ fn a_mimic_pair_works_beside_a_kinematic_joint() {
 /// coupling's virtual work, a property of its force's direction, holds to rounding.
 #[test]
 fn two_mimic_followers_share_one_effort_driven_leader() {
-    let (model, scenario, l, r_) =
-        mimic_case("mimic_three_fingers.urdf", "effort = \"2*sin(5*t)\"");
+    let (model, scenario, l, r_) = mimic_case(
+        "mimic_three_fingers.urdf",
+        "effort = \"2*sin(5*t)\"",
+        BEFORE_THE_STOP,
+    );
     let t3 = model.joint_index("third_finger_joint").unwrap();
     let big_m = 0.1 + 0.1 + 4.0 * 0.2;
     let mut sim = Simulation::new(model, scenario).unwrap();
@@ -472,27 +487,57 @@ fn an_inconsistent_mimic_pair_is_refused() {
     );
 }
 
-/// A free joint that moves past its `<limit>` is reported (the stops are not modelled): the
-/// pushed finger of the mimic gripper passes +0.05 m once 2(t − sin(5t)/5) > 0.05, i.e. near
-/// t = 0.1843 s (q̈_l = F/M integrated twice, F = 2 sin 5t, M = 0.2 kg).
+/// A free joint stops at its `<limit>`: the pushed finger of the mimic gripper (q̈_l = F/M,
+/// F = 2 sin 5t, M = 0.2 kg for both fingers, so q_l = 2(t − sin(5t)/5)) reaches +0.05 m near
+/// t = 0.1843 s and rests there while F pushes it on, until F changes sign at t = π/5. At rest
+/// the stop carries the whole effort: its reaction on the leader is −F, the motor's actuation
+/// part stays what the coupling leaves it, and the follower keeps to its coupling.
 #[test]
-fn a_free_joint_past_its_limits_is_reported() {
-    let (model, scenario, _, _) = mimic_gripper("effort = \"2*sin(5*t)\"");
-    let report = kinetostat::report::simulate(model, scenario, &[]).unwrap();
-    let w: Vec<&String> = report
-        .warnings
-        .iter()
-        .filter(|w| w.contains("\"left_finger_joint\" leaves its limits [-0.05, 0.05]"))
-        .collect();
-    assert_eq!(w.len(), 1, "{:?}", report.warnings);
-    assert!(w[0].contains("joint stops are not modelled"), "{}", w[0]);
-    let t: f64 = w[0]
-        .split("from t = ")
-        .nth(1)
-        .and_then(|r| r.split(' ').next())
-        .and_then(|x| x.parse().ok())
-        .expect("the warning gives the time");
-    // Closed form: 2(t − sin(5t)/5) = 0.05 at t = 0.18430 s; the step after it at dt = 1e-3,
-    // with the first-order integrator's lag of a few steps.
-    assert!((0.184..0.19).contains(&t), "first outside at t = {t} s");
+fn a_free_joint_stops_at_its_limits() {
+    let (model, scenario, l, r_) = mimic_gripper("effort = \"2*sin(5*t)\"");
+    let mut sim = Simulation::new(model.clone(), scenario).unwrap();
+    let (mut first, mut worst_q, mut worst_stop, mut worst_follow) = (None, 0.0f64, 0.0f64, 0.0f64);
+    let mut beyond = 0.0f64;
+    sim.run(|r| {
+        let t = r.time;
+        let q = r.joints[l].position;
+        beyond = beyond.max(q - 0.05);
+        if first.is_none() && q >= 0.05 - 1e-15 {
+            first = Some(t);
+        }
+        worst_follow = worst_follow.max((r.joints[r_].position - (-q + 0.002)).abs());
+        // Resting well inside (0.19 s, π/5): on the limit, at rest, the stop holding −F.
+        if (0.2..0.6).contains(&t) {
+            worst_q = worst_q.max((q - 0.05).abs() + r.joints[l].velocity.abs());
+            worst_stop = worst_stop.max((r.wrenches[l].limit + 2.0 * (5.0 * t).sin()).abs());
+        }
+        Ok(())
+    })
+    .unwrap();
+    let t = first.expect("the finger reaches its limit");
+    // Closed form 0.18430 s; semi-implicit Euler at dt = 1e-3 runs a step or two ahead of it.
+    assert!((0.180..0.19).contains(&t), "reached the stop at t = {t} s");
+    assert!(beyond <= 1e-16, "passed the stop by {beyond:e} m");
+    // Landing puts q_n + dt·v on the limit in floating point: rounding of 0.05 m, and of the
+    // velocity (limit − q)/dt that lands it, ~1e-17/1e-3.
+    assert!(worst_q < 1e-13, "off the stop while resting: {worst_q:e}");
+    // At rest the stop impulse cancels the velocity the effort would give over the step, so
+    // its reaction is −F to rounding.
+    assert!(
+        worst_stop < 1e-9,
+        "stop reaction off −F by {worst_stop:e} N"
+    );
+    assert!(
+        worst_follow < 1e-9,
+        "follower off its coupling by {worst_follow:e} m"
+    );
+    let report = kinetostat::report::simulate(model, sim.scenario().clone(), &[]).unwrap();
+    assert!(
+        report
+            .warnings
+            .iter()
+            .all(|w| !w.contains("left_finger_joint")),
+        "{:?}",
+        report.warnings
+    );
 }
