@@ -17,6 +17,22 @@
 //!   as an equal and opposite torque (or force, at the joint origin) on child and parent, so
 //!   only the joint's generalized force changes. rapier integrates it (semi-implicit Euler,
 //!   first order in dt). Rapier's default joint damping is set to the URDF's (zero if absent).
+//! * **Free joints beside prescribed ones** (hybrid dynamics) feel the prescribed joints'
+//!   accelerations: before each step every prescribed joint's law acceleration q̈_k(t_n) is
+//!   handed to rapier (`Multibody::kinematic_accelerations_mut`, a patch of the vendored
+//!   rapier, `vendor/rapier3d-f64/PATCH.md`), which puts it into the bias acceleration of the
+//!   links beyond, so the free dofs integrate `M_ff q̈_f = τ_f − D_f q̇_f − b_f − M_fk q̈_k`.
+//!   The step is semi-implicit Euler, first order in dt (the prescribed joints' velocities in
+//!   the Coriolis terms are the step's secant velocities, within O(dt) of the law's).
+//! * **Joint stops.** A free joint with a `<limit>` stops there. After rapier's step, a joint
+//!   that the new velocity would take past a limit gets, through a generalized impulse along
+//!   its dof, the velocity that lands it exactly on the limit (and zero once it rests there),
+//!   the DoF couplings keeping theirs (`Stops::enforce`). The stop is inelastic: the impulse
+//!   only ever takes kinetic energy away (it projects the velocity onto the allowed set in the
+//!   metric of the mass matrix), and it only pushes, so a joint leaves its stop as soon as the
+//!   dynamics pull it away. The stop's generalized force over the step, impulse / dt, is the
+//!   wrench's `limit` part, kept out of `actuation`: at rest it is the load the stop holds;
+//!   at the step of an impact it is the impact's impulse divided by dt.
 //!
 //! The state at t_n that the reactions are computed from ([`crate::wrench`]) is: rapier's link
 //! poses and joint coordinates at t_n; for a prescribed joint, the law's own (symbolic)
@@ -142,6 +158,8 @@ pub struct Simulation {
     kinematic_only: bool,
     /// Use rapier's full `PhysicsPipeline::step` even when `kinematic_only`.
     force_pipeline: bool,
+    /// Hand the prescribed joints' accelerations to rapier (on by default).
+    hybrid: bool,
     /// Per-dof displacement of the step, for the kinematic path.
     disp: Vec<f64>,
     /// Per-dof acceleration of the prescribed joints at t_n (the laws' q̈), handed to rapier.
@@ -325,6 +343,7 @@ impl Simulation {
             extract: true,
             kinematic_only: false,
             force_pipeline: false,
+            hybrid: true,
             disp: Vec::new(),
             kin_acc: Vec::new(),
             limit_excursions: Vec::new(),
@@ -388,6 +407,15 @@ impl Simulation {
     /// the pipeline's collision, island and solver bookkeeping. Both give the same poses.
     pub fn set_full_pipeline(&mut self, on: bool) {
         self.force_pipeline = on;
+    }
+
+    /// Turns off the prescribed joints' accelerations in the free joints' dynamics (on by
+    /// default). Off, the free joints integrate without `−M_fk·q̈_k`, as unpatched rapier did:
+    /// wrong beside a moving prescribed joint. For the benchmark that measures what the right
+    /// dynamics cost, and for nothing else.
+    #[doc(hidden)]
+    pub fn set_hybrid_accelerations(&mut self, on: bool) {
+        self.hybrid = on;
     }
 
     /// Warnings about the run so far: prescribed motions that left their joint's limits.
@@ -597,7 +625,7 @@ impl Simulation {
                 self.kin_acc.resize(mb.ndofs(), 0.0);
                 let mut a = mb.kinematic_accelerations_mut();
                 for (k, x) in self.kin_acc.iter().enumerate() {
-                    a[k] = *x;
+                    a[k] = if self.hybrid { *x } else { 0.0 };
                 }
             }
             self.pipeline.step(
@@ -793,15 +821,15 @@ impl Stops {
                     upper: l.upper,
                 });
             }
-            if let Some(m) = joint.mimic {
-                if let (Drive::Effort { .. }, Drive::Effort { .. }, Some(kl), Some(kf)) = (
+            if let Some(m) = joint.mimic
+                && let (Drive::Effort { .. }, Drive::Effort { .. }, Some(kl), Some(kf)) = (
                     &scenario.drives[m.leader],
                     &scenario.drives[j],
                     dof[m.leader],
                     dof[j],
-                ) {
-                    s.couplings.push((kl, kf, m.multiplier));
-                }
+                )
+            {
+                s.couplings.push((kl, kf, m.multiplier));
             }
         }
         s

@@ -10,7 +10,11 @@
 //!   along the axis), its peak |P|, the energy moved through the joint ∫ |P| dt and the net work
 //!   ∫ P dt;
 //! - the bearing loads: the peak magnitude of the constraint force and of the constraint moment
-//!   (the wrench minus its actuation, joint axes).
+//!   (the wrench minus its actuation, joint axes);
+//! - the joint stop's load (the wrench's `limit` part, for a free joint at a `<limit>`): its
+//!   peak |load| and the impulse ∫ |load| dt the stop took. While a joint rests on its stop the
+//!   load is what the stop holds; at an impact the step carries the impact's impulse divided by
+//!   dt, so the peak there grows as the step shrinks and the impulse is the number to size on.
 //!
 //! Integrals use the trapezoidal rule on the step samples (error O(dt²) for smooth efforts).
 //! Where the URDF gives `<limit effort=… velocity=…>` (positive and finite), each joint gets a
@@ -97,6 +101,10 @@ pub struct JointSizing {
     pub peak_constraint_force: Peak,
     /// Peak magnitude of the constraint moment (N·m): the bearing's tilting moment.
     pub peak_constraint_moment: Peak,
+    /// Peak |joint stop load| (N·m or N); zero when the joint never touched a stop.
+    pub peak_stop_load: Peak,
+    /// ∫ |joint stop load| dt (N·m·s or N·s): the impulse the stop took over the run.
+    pub stop_impulse: f64,
     /// The peak |effort| against `<limit effort>`, where the URDF gives one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effort_limit: Option<LimitCheck>,
@@ -247,6 +255,18 @@ impl Sizing {
             s,
             "  (effort in N*m for revolute joints and N for prismatic ones; velocity in rad/s or m/s)"
         );
+        for j in self.joints.iter().filter(|j| j.peak_stop_load.value > 0.0) {
+            let _ = writeln!(
+                s,
+                "  joint stop of {}: peak load {:.6} {} at t = {} s, impulse {:.6} {}*s (an impact's step carries its impulse / dt)",
+                j.name,
+                j.peak_stop_load.value,
+                j.effort_unit,
+                j.peak_stop_load.time,
+                j.stop_impulse,
+                j.effort_unit
+            );
+        }
         s
     }
 }
@@ -261,8 +281,10 @@ struct Acc {
     work: f64,
     peak_cf: Peak,
     peak_cm: Peak,
-    /// Previous sample: (t, effort², |P|, P).
-    prev: Option<(f64, f64, f64, f64)>,
+    peak_stop: Peak,
+    stop_impulse: f64,
+    /// Previous sample: (t, effort², |P|, P, |stop load|).
+    prev: Option<(f64, f64, f64, f64, f64)>,
 }
 
 /// Accumulates the sizing numbers step by step.
@@ -303,8 +325,11 @@ impl SizingTracker {
             a.peak_effort.record(e.abs(), t);
             a.peak_velocity.record(v.abs(), t);
             a.peak_power.record(p.abs(), t);
-            let (e2, pa) = (e * e, p.abs());
-            if let Some((tp, e2p, pap, pp)) = a.prev {
+            let (e2, pa, stop) = (e * e, p.abs(), w.limit.abs());
+            a.peak_stop.record(stop, t);
+            if let Some((tp, e2p, pap, pp, stop_p)) = a.prev {
+                // The stop's load of an instant acts over the step that follows it.
+                a.stop_impulse += (t - tp) * stop_p;
                 let h = 0.5 * (t - tp);
                 a.sq += h * (e2 + e2p);
                 a.work += h * (p + pp);
@@ -316,7 +341,7 @@ impl SizingTracker {
                     h * (pa + pap)
                 };
             }
-            a.prev = Some((t, e2, pa, p));
+            a.prev = Some((t, e2, pa, p, stop));
         }
     }
 
@@ -357,6 +382,8 @@ impl SizingTracker {
                     net_work: a.work,
                     peak_constraint_force: a.peak_cf,
                     peak_constraint_moment: a.peak_cm,
+                    peak_stop_load: a.peak_stop,
+                    stop_impulse: a.stop_impulse,
                     effort_limit,
                     velocity_limit,
                 }

@@ -1,0 +1,175 @@
+//! Joint stops of free joints, against closed forms: a passive pendulum released from near the
+//! horizontal swings down into its lower limit and comes to rest against it.
+//!
+//! The pendulum: a bob of m = 1 kg, its centre of mass at l = 0.5 m from the pivot, own inertia
+//! I = 0.01 kg m² about the pivot axis (Y), so J = m l² + I = 0.26 kg m². Rotating (0, 0, −l)
+//! about +Y by q gives (−l sin q, 0, −l cos q), so gravity (0, 0, −g) exerts −m g l sin q about
+//! the axis: it pulls q towards 0. Released from rest at q0 = 1.5 rad, the bob falls towards
+//! the limit lower = 0.3 rad and reaches it with θ̇² = 2 m g l (cos 0.3 − cos 1.5) / J; there
+//! gravity still pushes it into the stop, so an inelastic stop holds it at 0.3 rad for good,
+//! with the stop's reaction +m g l sin 0.3 (it pushes towards larger q).
+
+use kinetostat::model::Model;
+use kinetostat::motion::TimeFunction;
+use kinetostat::scenario::{Drive, Scenario};
+use kinetostat::sim::Simulation;
+use std::sync::Arc;
+
+const M: f64 = 1.0;
+const L: f64 = 0.5;
+const I: f64 = 0.01;
+const G: f64 = 9.81;
+const LOWER: f64 = 0.3;
+const Q0: f64 = 1.5;
+
+fn model() -> Model {
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="stop_pendulum">
+  <link name="world"/>
+  <joint name="pivot" type="revolute">
+    <parent link="world"/><child link="bob"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+    <limit lower="{LOWER}" upper="3.0" effort="10" velocity="20"/>
+  </joint>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -{L}"/><mass value="{M}"/>
+      <inertia ixx="{I}" ixy="0" ixz="0" iyy="{I}" iyz="0" izz="{I}"/></inertial>
+  </link>
+</robot>"#
+    );
+    Model::from_urdf_str(&urdf, "stop_pendulum.urdf").unwrap()
+}
+
+fn scenario(model: &Model, dt: f64) -> Scenario {
+    let mut sc = Scenario::hold_still(model, dt, 1.5);
+    sc.set_drive(
+        model,
+        "pivot",
+        Drive::Effort {
+            effort: TimeFunction::constant(0.0),
+            q0: Q0,
+            v0: 0.0,
+        },
+    )
+    .unwrap();
+    sc
+}
+
+/// Mechanical energy of the pendulum at (q, q̇), zero at the pivot's height.
+fn energy(q: f64, v: f64) -> f64 {
+    0.5 * (M * L * L + I) * v * v - M * G * L * q.cos()
+}
+
+#[test]
+fn a_pendulum_swings_into_its_stop_and_rests_on_it() {
+    let model = model();
+    let dt = 1e-4;
+    let mut sim = Simulation::new(Arc::new(model.clone()), scenario(&model, dt)).unwrap();
+    let e0 = energy(Q0, 0.0);
+    let hold = M * G * L * LOWER.sin();
+    let (mut impact, mut max_rise, mut worst_rest, mut worst_load) = (None, 0.0f64, 0.0f64, 0.0f64);
+    let (mut below, mut power_bound, mut e_after) = (0.0f64, 0.0f64, f64::NEG_INFINITY);
+    let mut prev_e = e0;
+    sim.run(|r| {
+        let (q, v) = (r.joints[0].position, r.joints[0].velocity);
+        let e = energy(q, v);
+        below = below.max(LOWER - q);
+        match impact {
+            None => {
+                // Semi-implicit Euler keeps a modified energy H + (dt/2)·q̇·V'(q) + O(dt²): the
+                // energy itself may stray by up to dt·max|q̇·m g l sin q| (checked below).
+                max_rise = max_rise.max(e - e0);
+                power_bound = power_bound.max((v * M * G * L * q.sin()).abs());
+                if r.wrenches[0].limit != 0.0 {
+                    impact = Some(r.time);
+                }
+            }
+            Some(t_hit) => {
+                // After the impact the stop takes the energy and gives none back.
+                assert!(e <= prev_e + 1e-12, "energy grew at rest: {prev_e} -> {e}");
+                e_after = e_after.max(e);
+                if r.time > t_hit + 2.0 * dt {
+                    worst_rest = worst_rest.max((q - LOWER).abs() + v.abs());
+                    worst_load = worst_load.max((r.wrenches[0].limit - hold).abs());
+                    // The passive joint's motor carries nothing while the stop holds it.
+                    assert!(
+                        r.wrenches[0].actuation.abs() < 1e-9,
+                        "{}",
+                        r.wrenches[0].actuation
+                    );
+                }
+            }
+        }
+        prev_e = e;
+        Ok(())
+    })
+    .unwrap();
+    let t_hit = impact.expect("the pendulum reaches its stop");
+    // The closed-form fall time from 1.5 rad to 0.3 rad, by quadrature of
+    // dt = dq / sqrt(2 m g l (cos q − cos q0) / J) (substituting q = q0 − s² to remove the
+    // endpoint singularity), is compared with the step of the impact.
+    let j = M * L * L + I;
+    let n = 200_000;
+    let s_max = (Q0 - LOWER).sqrt();
+    let mut t_fall = 0.0;
+    for k in 0..n {
+        let s = (k as f64 + 0.5) / n as f64 * s_max;
+        let q = Q0 - s * s;
+        t_fall +=
+            2.0 * s / (2.0 * M * G * L * (q.cos() - Q0.cos()) / j).sqrt() * (s_max / n as f64);
+    }
+    assert!(
+        (t_hit - t_fall).abs() < 5e-3,
+        "impact at t = {t_hit} s, closed form {t_fall} s"
+    );
+    assert!(below <= 1e-15, "passed the stop by {below:e} rad");
+    assert!(
+        max_rise <= dt * power_bound,
+        "energy rose by {max_rise:e} J before the impact, bound dt·max|P| = {:e} J",
+        dt * power_bound
+    );
+    assert!(worst_rest < 1e-12, "off the stop at rest by {worst_rest:e}");
+    // At rest the stop's impulse cancels the step's velocity gain −dt·m g l sin(0.3)/J exactly,
+    // so the load is m g l sin 0.3 to rounding.
+    assert!(
+        worst_load < 1e-9,
+        "stop load off m g l sin 0.3 by {worst_load:e} N*m"
+    );
+    assert!((e_after - energy(LOWER, 0.0)).abs() < 1e-9 || e_after < e0);
+
+    // The sizing report carries the stop's load: at least the holding load, and its impulse.
+    let report =
+        kinetostat::report::simulate(Arc::new(model.clone()), scenario(&model, dt), &[]).unwrap();
+    let pivot = &report.sizing.joints[0];
+    assert!(pivot.peak_stop_load.value >= hold * (1.0 - 1e-9));
+    // The impulse: the impact's (J·|θ̇| at arrival) plus the holding load over the rest.
+    let arrival = (2.0 * M * G * L * (LOWER.cos() - Q0.cos()) / j).sqrt();
+    let want = j * arrival + hold * (1.5 - t_fall);
+    assert!(
+        (pivot.stop_impulse - want).abs() < 0.01 * want,
+        "stop impulse {} N*m*s, closed form {want}",
+        pivot.stop_impulse
+    );
+    assert!(report.sizing.to_table().contains("joint stop of pivot"));
+}
+
+/// A free joint that would start outside its limits is refused, naming the joint.
+#[test]
+fn a_free_joint_starting_outside_its_limits_is_refused() {
+    let model = model();
+    let mut sc = scenario(&model, 1e-3);
+    sc.drives[0] = Drive::Effort {
+        effort: TimeFunction::constant(0.0),
+        q0: 0.1,
+        v0: 0.0,
+    };
+    let err = Simulation::new(Arc::new(model), sc)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("\"pivot\"") && err.contains("outside its limits"),
+        "{err}"
+    );
+}
