@@ -10,6 +10,7 @@
 pub mod analytic;
 mod compiled;
 pub mod error;
+pub mod forward;
 pub mod inspect;
 pub mod log;
 pub mod model;

@@ -8,8 +8,9 @@
 //! | `/robot` | protobuf | `foxglove.SceneUpdate` | every link's visual geometry, once, kept forever |
 //! | `/loads` | protobuf | `foxglove.SceneUpdate` | arrows: external forces (red) and joint reaction forces |
 //! | `/joint_states` | protobuf | `jointstates.JointStates` | per joint: name, position, velocity, acceleration, effort |
-//! | `/wrench/<joint>` | protobuf | `wrench.Wrench` | the reaction wrench, joint and world axes, actuation and constraint parts |
-//! | `/analytic/<joint>`, `/error/<joint>` | protobuf | `wrench.Wrench` | the reference wrench (the seed's closed form, else recursive Newton–Euler) and simulated − reference |
+//! | `/wrench/<joint>` | protobuf | `wrench.Wrench` | the reaction wrench, joint and world axes, actuation, joint-stop (`limit`) and constraint parts |
+//! | `/analytic/<joint>`, `/error/<joint>` | protobuf | `wrench.Wrench` | the reference wrench (the seed's closed form, else recursive Newton–Euler on the reference motion) and simulated − reference |
+//! | `/analytic/joint_states`, `/error/joint_states` | protobuf | `jointstates.JointStates` | runs with free joints: the reference motion (forward dynamics by RK4) and simulated − reference, per joint (`effort` = actuation) |
 //! | `/analytic/lagrange`, `/error/lagrange` | protobuf | `efforts.Efforts` | the paper's M12 and F23 by Lagrange (`m12`, `f23`), and the difference |
 //! | `/robot_description` | protobuf | `robotdescription.RobotDescription` | the URDF text (`data`), once |
 //!
@@ -76,6 +77,8 @@ pub mod messages {
     #[derive(foxglove::Encode)]
     pub struct Wrench {
         pub actuation: f64,
+        /// The joint stop's part of the axial component (see [`JointWrench::limit`]).
+        pub limit: f64,
         pub force: Vec3,
         pub torque: Vec3,
         pub force_world: Vec3,
@@ -93,6 +96,7 @@ pub mod messages {
             let (cf, ct) = w.constraint(kind, axis);
             Wrench {
                 actuation: w.actuation,
+                limit: w.limit,
                 force: w.force.into(),
                 torque: w.torque.into(),
                 force_world: w.force_world.into(),
@@ -253,6 +257,9 @@ pub struct LogSetup<'a> {
     /// Whether the reference channels `/analytic/<joint>` and `/error/<joint>` are written
     /// (every run has a reference; a caller may leave them out).
     pub analytic: bool,
+    /// Whether the reference integrates the motion (runs with free joints): then
+    /// `/analytic/joint_states` and `/error/joint_states` are written too.
+    pub motion: bool,
     /// Extra folders to look for `package://` meshes in.
     pub package_paths: &'a [PathBuf],
 }
@@ -265,6 +272,8 @@ struct Channels {
     analytic: Vec<Option<u16>>,
     error: Vec<Option<u16>>,
     lagrange: Option<(u16, u16)>,
+    /// `/analytic/joint_states`, `/error/joint_states`.
+    motion: Option<(u16, u16)>,
 }
 
 /// The file and the message builders; lives on the writer thread once the file is set up.
@@ -383,6 +392,14 @@ impl LogWriter {
                 )?);
             }
         }
+        let motion_channels = if setup.analytic && setup.motion {
+            Some((
+                add_channel(&mut writer, js_sid, "/analytic/joint_states", "protobuf")?,
+                add_channel(&mut writer, js_sid, "/error/joint_states", "protobuf")?,
+            ))
+        } else {
+            None
+        };
         if lagrange {
             let eff_sid = add_derived(&mut writer, proto(Efforts::get_schema()))?;
             lagrange_channels = Some((
@@ -401,6 +418,7 @@ impl LogWriter {
                 analytic,
                 error,
                 lagrange: lagrange_channels,
+                motion: motion_channels,
             },
             sequence: 0,
             buf: Vec::with_capacity(4096),
@@ -569,6 +587,7 @@ impl LogWriter {
         &mut self,
         r: &StepResult,
         reference: Option<&[JointWrench]>,
+        motion: Option<&[crate::sim::JointState]>,
         lagrange: Option<(f64, f64)>,
     ) -> Result<()> {
         let t = r.time;
@@ -652,7 +671,28 @@ impl LogWriter {
             m.effort = r.wrenches.get(k).map(|w| w.actuation).unwrap_or(0.0);
         }
         let js = self.channels.joint_states;
-        let written = self.write_proto(js, t, &joints_msg);
+        let mut written = self.write_proto(js, t, &joints_msg);
+        // /analytic/joint_states, /error/joint_states
+        if let (Some((ca, ce)), Some(m), Some(refw), true) =
+            (self.channels.motion, motion, reference, written.is_ok())
+        {
+            for (k, msg) in joints_msg.joints.iter_mut().enumerate() {
+                msg.position = m[k].position;
+                msg.velocity = m[k].velocity;
+                msg.acceleration = m[k].acceleration;
+                msg.effort = refw[k].actuation;
+            }
+            written = self.write_proto(ca, t, &joints_msg);
+            if written.is_ok() {
+                for (k, (msg, s)) in joints_msg.joints.iter_mut().zip(&r.joints).enumerate() {
+                    msg.position = s.position - m[k].position;
+                    msg.velocity = s.velocity - m[k].velocity;
+                    msg.acceleration = s.acceleration - m[k].acceleration;
+                    msg.effort = r.wrenches.get(k).map_or(0.0, |w| w.actuation) - refw[k].actuation;
+                }
+                written = self.write_proto(ce, t, &joints_msg);
+            }
+        }
         self.joints_msg = joints_msg;
         written?;
         // /wrench/<joint>, /analytic/<joint>, /error/<joint>
@@ -710,6 +750,8 @@ struct Item {
     r: StepResult,
     reference: Vec<JointWrench>,
     has_reference: bool,
+    motion: Vec<crate::sim::JointState>,
+    has_motion: bool,
     lagrange: Option<(f64, f64)>,
 }
 
@@ -774,7 +816,8 @@ impl RunLog {
                             break;
                         }
                         let reference = item.has_reference.then_some(&item.reference[..]);
-                        if let Err(e) = w.log(&item.r, reference, item.lagrange) {
+                        let motion = item.has_motion.then_some(&item.motion[..]);
+                        if let Err(e) = w.log(&item.r, reference, motion, item.lagrange) {
                             if let Ok(mut m) = f2.lock() {
                                 *m = Some(match &e {
                                     Error::Log { message, .. } => message.clone(),
@@ -823,12 +866,13 @@ impl RunLog {
     }
 
     /// Logs the results of one instant (call it for every step; it keeps one in `stride`, and
-    /// the last): `reference` is the reference wrench of every joint, `lagrange` the seed's
-    /// (M12, F23).
+    /// the last): `reference` is the reference wrench of every joint, `motion` the reference
+    /// motion of every joint (runs with free joints), `lagrange` the seed's (M12, F23).
     pub fn log(
         &mut self,
         r: &StepResult,
         reference: Option<&[JointWrench]>,
+        motion: Option<&[crate::sim::JointState]>,
         lagrange: Option<(f64, f64)>,
         last: bool,
     ) -> Result<()> {
@@ -852,6 +896,9 @@ impl RunLog {
         it.has_reference = reference.is_some();
         it.reference.clear();
         it.reference.extend_from_slice(reference.unwrap_or(&[]));
+        it.has_motion = motion.is_some();
+        it.motion.clear();
+        it.motion.extend_from_slice(motion.unwrap_or(&[]));
         it.lagrange = lagrange;
         if self.batch.used == BATCH {
             self.send_batch()?;

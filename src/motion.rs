@@ -27,9 +27,12 @@ const DIFF_STACK: usize = 256 << 20;
 
 /// The first and second symbolic derivatives, taken on a thread with a deep stack, with the
 /// first one's size bounded before it is differentiated again.
-fn differentiate(expr: &Expr) -> std::result::Result<(Expr, Expr), String> {
-    let e = expr.clone();
-    let work = move || -> std::result::Result<(Expr, Expr), String> {
+///
+/// An expression is large (exmex keeps its nodes inline), so it crosses to and from that thread
+/// boxed: moved by value, a few copies would take a caller's 2 MB thread stack.
+fn differentiate(expr: &Expr) -> std::result::Result<Box<(Expr, Expr)>, String> {
+    let e = Box::new(expr.clone());
+    let work = move || -> std::result::Result<Box<(Expr, Expr)>, String> {
         let d1 = e
             .partial(0)
             .map_err(|e| format!("cannot be differentiated: {e}"))?;
@@ -43,7 +46,7 @@ fn differentiate(expr: &Expr) -> std::result::Result<(Expr, Expr), String> {
             .clone()
             .partial(0)
             .map_err(|e| format!("cannot be differentiated twice: {e}"))?;
-        Ok((d1, d2))
+        Ok(Box::new((d1, d2)))
     };
     std::thread::Builder::new()
         .name("differentiate".into())
@@ -137,7 +140,8 @@ fn check_unary_minus_power(text: &str) -> std::result::Result<(), String> {
 pub struct TimeFunction {
     text: String,
     /// `None` for an expression without `t` (a constant).
-    exprs: Option<[Expr; 3]>,
+    /// Boxed: exmex keeps an expression's nodes inline, so three of them are large.
+    exprs: Option<Box<[Expr; 3]>>,
     /// Compiled programs of the three, where each was verified against exmex.
     fast: [Option<crate::compiled::Compiled>; 3],
     constant: f64,
@@ -208,8 +212,9 @@ impl TimeFunction {
                 })
             }
             [v] if v == "t" => {
-                let (d1, d2) = differentiate(&expr).map_err(err)?;
-                let exprs = [expr, d1, d2];
+                let d = differentiate(&expr).map_err(err)?;
+                let (d1, d2) = *d;
+                let exprs = Box::new([expr, d1, d2]);
                 let fast = std::array::from_fn(|k| {
                     let e = &exprs[k];
                     crate::compiled::Compiled::verified(e.unparse(), "t", |t| e.eval(&[t]).ok())

@@ -1,18 +1,24 @@
-//! The reference a run is compared with, step by step: the seed arm's closed form where the run
-//! is the seed's kind of case, and otherwise the recursive Newton–Euler algorithm
-//! ([`crate::rnea`]), independent of rapier, fed the scenario's own state.
+//! The reference a run is compared with, step by step, independent of rapier:
 //!
-//! For a prescribed joint the reference takes the law's q, q̇, q̈ at t (not the simulation's);
-//! for an effort or passive joint, whose motion only the simulation knows, it takes the
-//! simulated q, q̇, q̈ and answers the question "which wrenches does that motion need?".
+//! * the seed arm's closed form where the run is the seed's kind of case;
+//! * where every movable joint is prescribed, the recursive Newton–Euler algorithm
+//!   ([`crate::rnea`]) on the laws' own q, q̇, q̈ at t (not the simulation's);
+//! * where some joints are free (effort-driven, passive, or mimic followers of free leaders),
+//!   an independent forward-dynamics integration ([`crate::forward`]: the hybrid dynamics by
+//!   the composite-rigid-body mass matrix and a Newton–Euler bias, RK4, the same laws,
+//!   efforts, damping, loads, couplings and stops), and the Newton–Euler wrenches on *its*
+//!   motion. The run is then compared with the motion it should have, not only with the
+//!   wrenches its own motion needs: the free joints' position and velocity deviations are
+//!   reported beside the wrench errors.
 
 use crate::analytic::SeedReference;
 use crate::error::Result;
+use crate::forward::ForwardReference;
 use crate::model::Model;
 use crate::motion::TimeFunction;
 use crate::rnea::Rnea;
 use crate::scenario::{Drive, Scenario};
-use crate::sim::StepResult;
+use crate::sim::{JointState, StepResult};
 use crate::wrench::JointWrench;
 
 /// Which reference a run is compared with.
@@ -23,6 +29,8 @@ pub enum ReferenceKind {
     ClosedForm,
     /// The recursive Newton–Euler algorithm on the model.
     Rnea,
+    /// Forward dynamics of the free joints (RK4), with Newton–Euler wrenches on that motion.
+    ForwardDynamics,
 }
 
 impl ReferenceKind {
@@ -31,6 +39,9 @@ impl ReferenceKind {
         match self {
             ReferenceKind::ClosedForm => "the seed arm's closed form (Lagrange + Newton-Euler)",
             ReferenceKind::Rnea => "recursive Newton-Euler on the model (independent of rapier)",
+            ReferenceKind::ForwardDynamics => {
+                "forward dynamics of the free joints by RK4 (composite-rigid-body mass matrix, Newton-Euler bias, independent of rapier), with Newton-Euler wrenches on that motion"
+            }
         }
     }
 }
@@ -38,6 +49,9 @@ impl ReferenceKind {
 /// The reference of one run.
 pub struct Reference {
     seed: Option<SeedReference>,
+    forward: Option<ForwardReference>,
+    /// The reference motion of every joint at the last instant (with a forward reference).
+    motion: Vec<JointState>,
     rnea: Rnea,
     laws: Vec<Option<TimeFunction>>,
     q: Vec<f64>,
@@ -48,11 +62,19 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// The reference for a run of `scenario` on `model`.
-    pub fn for_run(model: &Model, scenario: &Scenario) -> Reference {
+    /// The reference for a run of `scenario` on `model` (an error for a scenario the model
+    /// cannot run, as [`Scenario::validate`] finds).
+    pub fn for_run(model: &Model, scenario: &Scenario) -> Result<Reference> {
         let n = model.joints.len();
-        Reference {
-            seed: SeedReference::for_run(model, scenario),
+        let seed = SeedReference::for_run(model, scenario);
+        let forward = match seed {
+            Some(_) => None,
+            None => ForwardReference::new(model, scenario)?,
+        };
+        Ok(Reference {
+            seed,
+            forward,
+            motion: vec![JointState::default(); n],
             rnea: Rnea::new(model),
             laws: scenario
                 .drives
@@ -67,13 +89,15 @@ impl Reference {
             qdd: vec![0.0; n],
             out: vec![JointWrench::default(); n],
             lagrange: None,
-        }
+        })
     }
 
     /// Which reference this is.
     pub fn kind(&self) -> ReferenceKind {
         if self.seed.is_some() {
             ReferenceKind::ClosedForm
+        } else if self.forward.is_some() {
+            ReferenceKind::ForwardDynamics
         } else {
             ReferenceKind::Rnea
         }
@@ -99,6 +123,19 @@ impl Reference {
             self.lagrange = Some((s.m12, s.f23));
             return Ok(&self.out);
         }
+        if let Some(fwd) = &mut self.forward {
+            let s = fwd.advance(model)?;
+            debug_assert_eq!(s.step, r.step, "the reference is advanced once per instant");
+            self.out.clone_from(&s.wrenches);
+            for (j, m) in self.motion.iter_mut().enumerate() {
+                *m = JointState {
+                    position: s.q[j],
+                    velocity: s.qd[j],
+                    acceleration: s.qdd[j],
+                };
+            }
+            return Ok(&self.out);
+        }
         for j in 0..model.joints.len() {
             match &self.laws[j] {
                 Some(law) => {
@@ -121,6 +158,17 @@ impl Reference {
             &mut self.out,
         );
         Ok(&self.out)
+    }
+
+    /// The reference motion of every joint at the last instant computed, where the reference
+    /// integrates one (runs with free joints); `None` where the motion is the laws' own.
+    pub fn motion(&self) -> Option<&[JointState]> {
+        self.forward.as_ref().map(|_| &self.motion[..])
+    }
+
+    /// The Runge–Kutta substep of the forward-dynamics reference (s), where there is one.
+    pub fn substep(&self) -> Option<f64> {
+        self.forward.as_ref().map(|f| f.substep())
     }
 
     /// The reference wrenches of the last instant computed.

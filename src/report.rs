@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::reference::{Reference, ReferenceKind};
 use crate::scenario::Scenario;
-use crate::sim::{Simulation, StepResult};
+use crate::sim::{JointState, Simulation, StepResult};
 use crate::sizing::{Sizing, SizingTracker};
 use crate::wrench::JointWrench;
 use nalgebra::Vector3;
@@ -106,6 +106,13 @@ pub struct JointError {
     pub actuation_scale: f64,
     pub force_scale: [f64; 3],
     pub torque_scale: [f64; 3],
+    /// Where the reference integrates the motion (runs with free joints): max |simulated −
+    /// reference| of the joint position (rad or m) over the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// As `position`, of the joint velocity (rad/s or m/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
 }
 
 /// A whole run's report.
@@ -120,6 +127,9 @@ pub struct RunReport {
     /// What the simulation is compared with (`None` when the run skipped the reference).
     pub reference: Option<ReferenceKind>,
     pub times: Vec<TimeReport>,
+    /// The Runge–Kutta substep (s) of the forward-dynamics reference, where the run has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_substep: Option<f64>,
     /// Max errors against the analytic solution over every step, where one exists.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_error: Option<Vec<JointError>>,
@@ -153,6 +163,8 @@ impl ErrorTracker {
                     actuation_scale: 0.0,
                     force_scale: [0.0; 3],
                     torque_scale: [0.0; 3],
+                    position: None,
+                    velocity: None,
                 })
                 .collect(),
         }
@@ -170,6 +182,16 @@ impl ErrorTracker {
                 e.force_scale[k] = e.force_scale[k].max(r.force[k].abs());
                 e.torque_scale[k] = e.torque_scale[k].max(r.torque[k].abs());
             }
+        }
+    }
+
+    /// Records one instant's motion: simulated and reference joint states, one per joint.
+    pub fn record_motion(&mut self, sim: &[JointState], reference: &[JointState]) {
+        for ((s, r), e) in sim.iter().zip(reference).zip(&mut self.errors) {
+            let p = e.position.get_or_insert(0.0);
+            *p = p.max((s.position - r.position).abs());
+            let v = e.velocity.get_or_insert(0.0);
+            *v = v.max((s.velocity - r.velocity).abs());
         }
     }
 
@@ -308,7 +330,7 @@ pub fn simulate_with(
     options: &RunOptions,
 ) -> Result<(RunReport, Option<LogSummary>)> {
     let steps = report_steps(&scenario, options.at)?;
-    let mut reference = Reference::for_run(&model, &scenario);
+    let mut reference = Reference::for_run(&model, &scenario)?;
     let seed_joints = reference.seed().map(|s| s.arm.joints);
     let mut tracker = ErrorTracker::new(&model);
     let mut sizing = SizingTracker::new(&model);
@@ -334,6 +356,7 @@ pub fn simulate_with(
                 scenario: sim.scenario(),
                 stride: crate::log::stride_for(dt, hz),
                 analytic: use_reference,
+                motion: reference.motion().is_some(),
                 package_paths: &lo.package_paths,
             };
             Some(crate::log::RunLog::create(
@@ -370,12 +393,22 @@ pub fn simulate_with(
                 .map(|((m12, f23), sj)| (sj[1], sj[2], m12, f23));
             let refw = reference.wrenches();
             tracker.record(&r.wrenches, refw);
+            if let Some(m) = reference.motion() {
+                tracker.record_motion(&r.joints, m);
+            }
             (Some(refw), lagrange)
         } else {
             (None, None)
         };
         if let Some(l) = log.as_mut() {
-            l.log(r, refw, lagrange.map(|(_, _, m, f)| (m, f)), r.step == n)?;
+            let motion = reference.motion().filter(|_| use_reference);
+            l.log(
+                r,
+                refw,
+                motion,
+                lagrange.map(|(_, _, m, f)| (m, f)),
+                r.step == n,
+            )?;
         }
         if let Some(p) = plot
             .as_mut()
@@ -449,6 +482,7 @@ pub fn simulate_with(
             convention: CONVENTION,
             times,
             reference: use_reference.then(|| reference.kind()),
+            reference_substep: reference.substep().filter(|_| use_reference),
             max_error: use_reference.then(|| tracker.errors().to_vec()),
             m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
@@ -544,6 +578,12 @@ impl RunReport {
                 self.steps + 1,
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
+            if let Some(h) = self.reference_substep {
+                let _ = writeln!(
+                    s,
+                    "  The reference integrates the motion (RK4, substep {h} s); position and velocity are\n  the largest absolute deviations of the simulated motion from it (rad or m, rad/s or m/s)."
+                );
+            }
             let width = errs
                 .iter()
                 .map(|e| e.name.len())
@@ -562,7 +602,7 @@ impl RunReport {
                     let b = b.max(floor);
                     if b > 0.0 { a / b } else { a }
                 };
-                let _ = writeln!(
+                let _ = write!(
                     s,
                     "  {:<width$} actuation {:.2e}   force {:.2e}   torque {:.2e}",
                     e.name,
@@ -570,6 +610,10 @@ impl RunReport {
                     rel(max3(&e.force), max3(&e.force_scale)),
                     rel(max3(&e.torque), max3(&e.torque_scale)),
                 );
+                if let (Some(p), Some(v)) = (e.position, e.velocity) {
+                    let _ = write!(s, "   position {p:.2e}   velocity {v:.2e}");
+                }
+                let _ = writeln!(s);
             }
         }
         let _ = writeln!(s, "\n{}", self.sizing.to_table().trim_end());

@@ -368,40 +368,6 @@ impl Rnea {
         &self.poses
     }
 
-    /// Only the world pose of every link frame for the joint positions `q` (indexed like
-    /// `model.joints`; entries of fixed joints are ignored), read back with
-    /// [`Rnea::link_poses`]: the first part of [`Rnea::compute`]'s forward pass, with the same
-    /// arithmetic (so the same poses), for a caller that must place loads on the links before
-    /// it can call [`Rnea::compute`]. Allocates nothing.
-    pub fn compute_poses(&mut self, q: &[f64]) {
-        assert_eq!(q.len(), self.bodies.len(), "q needs one entry per joint");
-        let state = &mut self.state[..];
-        let poses = &mut self.poses[..];
-        state[0].r_w = M3::identity();
-        for (j, b) in self.bodies.iter().enumerate() {
-            let i = j + 1;
-            let (done, rest) = state.split_at_mut(i);
-            let ps = &done[b.parent];
-            let cs = &mut rest[0];
-            let (q_pc, t_pc) = match b.kind {
-                Kind::Fixed => (b.q_o, b.t_o),
-                Kind::Revolute | Kind::RevoluteAligned { .. } => {
-                    let (s, c) = (0.5 * q[j]).sin_cos();
-                    (b.q_o * c + b.q_oa * s, b.t_o)
-                }
-                Kind::Prismatic => (b.q_o, b.t_o + b.r_o_a * q[j]),
-            };
-            let parent = &poses[b.parent];
-            let q_w = parent.rotation.quaternion() * q_pc;
-            let origin = parent.translation.vector + ps.r_w * t_pc;
-            cs.r_w = rotation_matrix(&q_w);
-            poses[i] = Isometry3::from_parts(
-                Translation3::from(origin),
-                UnitQuaternion::new_unchecked(q_w),
-            );
-        }
-    }
-
     /// Inverse dynamics with every joint's reaction wrench.
     ///
     /// `q`, `qd`, `qdd` are indexed like `model.joints` (entries of fixed joints are ignored);

@@ -289,7 +289,7 @@ fn kinetostat_shapes() -> BTreeMap<&'static str, String> {
         "wrench.Wrench",
         format!(
             "{{actuation: double, constraint_force: {v3}, constraint_torque: {v3}, \
-             force: {v3}, force_world: {v3}, torque: {v3}, torque_world: {v3}}}"
+             force: {v3}, force_world: {v3}, limit: double, torque: {v3}, torque_world: {v3}}}"
         ),
     );
     t.insert(

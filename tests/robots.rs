@@ -24,7 +24,7 @@ fn worst_relative_error(file: &str) -> (f64, String, usize) {
     let f = ScenarioFile::read(&robots().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
     let model = Arc::new(f.model);
     let gravity = f.scenario.gravity;
-    let mut reference = Reference::for_run(&model, &f.scenario);
+    let mut reference = Reference::for_run(&model, &f.scenario).unwrap();
     let nj = model.joints.len();
     let mut err = vec![0.0f64; nj];
     let mut scale = vec![0.0f64; nj];
@@ -210,7 +210,7 @@ fn mimic_case(
 fn a_mimic_joint_follows_its_leader() {
     let (model, scenario, l, r_) = mimic_gripper("motion = \"0.01*sin(2*t)\"");
     let gravity = scenario.gravity;
-    let mut reference = Reference::for_run(&model, &scenario);
+    let mut reference = Reference::for_run(&model, &scenario).unwrap();
     let mut sim = Simulation::new(model.clone(), scenario).unwrap();
     let (mut worst_q, mut worst_f) = (0.0f64, 0.0f64);
     sim.run(|r| {
@@ -247,7 +247,7 @@ fn a_mimic_joint_follows_an_effort_driven_leader() {
     let (m_l, m_r, mult) = (0.1, 0.1, -1.0);
     let big_m = m_l + mult * mult * m_r;
     let gravity = scenario.gravity;
-    let mut reference = Reference::for_run(&model, &scenario);
+    let mut reference = Reference::for_run(&model, &scenario).unwrap();
     let mut sim = Simulation::new(model.clone(), scenario).unwrap();
     let (mut worst_q, mut worst_vw, mut worst_l, mut worst_r, mut worst_ref) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
