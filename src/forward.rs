@@ -2,11 +2,11 @@
 //! joints: the motion those joints *should* have, integrated here without rapier, and every
 //! joint's reaction wrench on that motion.
 //!
-//! [`crate::reference`] feeds the recursive Newton–Euler algorithm the *simulated* motion of a
-//! free joint, so it answers "which wrenches does that motion need?" and cannot see a wrong
-//! motion. This module integrates the motion itself, from the same [`Model`] and [`Scenario`],
-//! using only [`crate::rnea`] (itself independent of rapier) and a composite-rigid-body mass
-//! matrix written here.
+//! A reference that feeds the recursive Newton–Euler algorithm the *simulated* motion of a
+//! free joint answers "which wrenches does that motion need?" and cannot see a wrong motion.
+//! This module integrates the motion itself, from the same [`Model`] and [`Scenario`], with
+//! its own world-frame Newton–Euler and composite-rigid-body passes, and gives the wrenches on
+//! that motion by [`crate::rnea`] (itself independent of rapier).
 //!
 //! # Method: hybrid dynamics
 //!
@@ -16,17 +16,26 @@
 //! efforts `τ`,
 //!
 //! ```text
-//! M_ff q̈_f = τ_f − D_f q̇_f − b_f − M_fk q̈_k = τ_f − D_f q̇_f − RNEA(q, q̇, (q̈_k, q̈_f = 0))_f
+//! M_ff q̈_f = τ_f − D_f q̇_f − b_f − M_fk q̈_k = τ_f − D_f q̇_f − ID(q, q̇, (q̈_k, q̈_f = 0))_f
 //! ```
 //!
-//! The right-hand side is one [`Rnea::compute`] (its `actuation` is `S_iᵀ f_i`, the generalized
-//! force each joint needs), with the loads resolved on this reference's own link poses (world
-//! axes as given, link axes turned by the link's world rotation, the point carried by the pose).
-//! `M_ff` comes from the composite-rigid-body algorithm (RBDA Table 6.2) in world coordinates:
-//! every link's spatial inertia about the world origin, summed over its subtree, gives
+//! `ID` is inverse dynamics (the generalized force `S_iᵀ f_i` each joint needs, as
+//! [`Rnea::compute`]'s `actuation`). Only the free rows are needed, so it is evaluated here by a
+//! Newton–Euler pass in world coordinates (spatial vectors about the world origin, RBDA §5.3
+//! with base coordinates): `V_i = V_λ + s_i q̇_i`, `A_i = A_λ + s_i q̈_i + V_i × s_i q̇_i` (gravity
+//! as the base acceleration), `f_i = I_i A_i + V_i ×* I_i V_i`, and `ID_f = s_fᵀ Σ f_i` over the
+//! free joint's subtree. The links outside every free joint's subtree move with time alone:
+//! their poses and motions are computed once per stage time, and only the free subtrees at
+//! every evaluation. The loads (resolved on this reference's own link poses: world axes as
+//! given, link axes turned by the link's world rotation, the point carried by the pose) enter
+//! as `Jᵀ F`: `s_f · (T + p × F, F)` for every free joint that carries the load's link.
+//! `M_ff` comes from the composite-rigid-body algorithm (RBDA Table 6.2) in the same frame:
+//! the links' spatial inertias about the world origin, summed over each subtree, give
 //! `M_ab = s_aᵀ I^c_b s_b` for a free joint `a` that is `b` or an ancestor of `b`, with
 //! `s = (a, o × a)` for a revolute joint of world axis `a` through the world point `o` and
 //! `s = (0, a)` for a prismatic one (no coordinate transforms are needed in one frame).
+//! The reported wrenches are [`Rnea::compute`]'s on the integrated motion, so a passive joint's
+//! `actuation` (≈ 0 up to rounding) checks the two inverse dynamics against each other.
 //!
 //! A `<mimic>` follower behind a free leader is dependent, `q_j = m q_l + o`: only the
 //! *independent* free coordinates `q_i` are integrated, with `q̈_f = S q̈_i` and the reduced

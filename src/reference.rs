@@ -52,6 +52,8 @@ pub struct Reference {
     forward: Option<ForwardReference>,
     /// The reference motion of every joint at the last instant (with a forward reference).
     motion: Vec<JointState>,
+    /// A stop impact happened in the reference since the previous instant.
+    impact: bool,
     rnea: Rnea,
     laws: Vec<Option<TimeFunction>>,
     q: Vec<f64>,
@@ -75,6 +77,7 @@ impl Reference {
             seed,
             forward,
             motion: vec![JointState::default(); n],
+            impact: false,
             rnea: Rnea::new(model),
             laws: scenario
                 .drives
@@ -126,6 +129,7 @@ impl Reference {
         if let Some(fwd) = &mut self.forward {
             let s = fwd.advance(model)?;
             debug_assert_eq!(s.step, r.step, "the reference is advanced once per instant");
+            self.impact = s.impulse.iter().any(|x| *x != 0.0);
             self.out.clone_from(&s.wrenches);
             for (j, m) in self.motion.iter_mut().enumerate() {
                 *m = JointState {
@@ -164,6 +168,11 @@ impl Reference {
     /// integrates one (runs with free joints); `None` where the motion is the laws' own.
     pub fn motion(&self) -> Option<&[JointState]> {
         self.forward.as_ref().map(|_| &self.motion[..])
+    }
+
+    /// Whether the reference's joint stops took an impact since the previous instant.
+    pub fn impact(&self) -> bool {
+        self.impact
     }
 
     /// The Runge–Kutta substep of the forward-dynamics reference (s), where there is one.

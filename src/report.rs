@@ -127,6 +127,10 @@ pub struct RunReport {
     /// What the simulation is compared with (`None` when the run skipped the reference).
     pub reference: Option<ReferenceKind>,
     pub times: Vec<TimeReport>,
+    /// Instants whose wrenches were left out of `max_error` because a joint stop took an
+    /// impact there (the motion errors keep every instant).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub impact_steps_skipped: usize,
     /// The Runge–Kutta substep (s) of the forward-dynamics reference, where the run has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference_substep: Option<f64>,
@@ -146,6 +150,10 @@ pub struct RunReport {
 #[derive(Clone, Debug)]
 pub struct ErrorTracker {
     errors: Vec<JointError>,
+    /// Steps left to skip in the wrench errors after a stop impact.
+    skip: usize,
+    /// Steps whose wrenches were not compared because of a stop impact.
+    skipped: usize,
 }
 
 impl ErrorTracker {
@@ -167,11 +175,32 @@ impl ErrorTracker {
                     velocity: None,
                 })
                 .collect(),
+            skip: 0,
+            skipped: 0,
         }
+    }
+
+    /// Notes a joint-stop impact at this instant, in the simulation or in the reference: the
+    /// simulation carries an impact's impulse in the wrench of the step it lands in (impulse
+    /// divided by dt), the reference in an instant between two steps, so their wrenches are
+    /// not comparable at this instant and the next. They are left out of the wrench errors
+    /// (and counted); the motion errors keep every step.
+    pub fn impact(&mut self) {
+        self.skip = 2;
+    }
+
+    /// How many instants' wrenches were left out because of stop impacts.
+    pub fn skipped(&self) -> usize {
+        self.skipped
     }
 
     /// Records one instant: simulated and reference wrenches, one per joint.
     pub fn record(&mut self, sim: &[JointWrench], reference: &[JointWrench]) {
+        if self.skip > 0 {
+            self.skip -= 1;
+            self.skipped += 1;
+            return;
+        }
         for (j, r) in reference.iter().enumerate() {
             let (s, e) = (&sim[j], &mut self.errors[j]);
             e.actuation = e.actuation.max((s.actuation - r.actuation).abs());
@@ -392,6 +421,14 @@ pub fn simulate_with(
                 .zip(seed_joints)
                 .map(|((m12, f23), sj)| (sj[1], sj[2], m12, f23));
             let refw = reference.wrenches();
+            // The simulation lands a joint on its stop in a step where it still moved (beyond
+            // rounding: a joint resting on its stop may keep a velocity of a few ulps).
+            let landed = r.wrenches.iter().zip(&r.joints).any(|(w, s)| {
+                w.limit != 0.0 && s.velocity.abs() * dt > 1e-12 * (1.0 + s.position.abs())
+            });
+            if landed || reference.impact() {
+                tracker.impact();
+            }
             tracker.record(&r.wrenches, refw);
             if let Some(m) = reference.motion() {
                 tracker.record_motion(&r.joints, m);
@@ -483,6 +520,7 @@ pub fn simulate_with(
             times,
             reference: use_reference.then(|| reference.kind()),
             reference_substep: reference.substep().filter(|_| use_reference),
+            impact_steps_skipped: tracker.skipped(),
             max_error: use_reference.then(|| tracker.errors().to_vec()),
             m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
@@ -490,6 +528,10 @@ pub fn simulate_with(
         },
         summary,
     ))
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 fn v3(v: &[f64; 3]) -> String {
@@ -582,6 +624,13 @@ impl RunReport {
                 let _ = writeln!(
                     s,
                     "  The reference integrates the motion (RK4, substep {h} s); position and velocity are\n  the largest absolute deviations of the simulated motion from it (rad or m, rad/s or m/s)."
+                );
+            }
+            if self.impact_steps_skipped > 0 {
+                let _ = writeln!(
+                    s,
+                    "  The wrench errors leave out {} instants at joint-stop impacts: the simulation puts an\n  impact's impulse into one step's wrench (impulse / dt), the reference into an instant.",
+                    self.impact_steps_skipped
                 );
             }
             let width = errs

@@ -351,7 +351,7 @@ impl Simulation {
             stop_force: vec![0.0; model.joints.len()],
             scenario,
         };
-        sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof);
+        sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
         // Initial joint positions (t = 0).
         let mut q0 = vec![0.0; sim.model.joints.len()];
         for (j, d) in sim.scenario.drives.iter().enumerate() {
@@ -648,7 +648,7 @@ impl Simulation {
                 .get_multibody_mut(self.multibody)
                 .expect("multibody");
             self.stops
-                .enforce(mb, &self.bodies, &self.curr.q, dt, &mut self.stop_force)
+                .enforce(mb, &self.bodies, dt, &mut self.stop_force)
                 .map_err(|message| Error::Diverged {
                     step: n,
                     time: t,
@@ -784,31 +784,84 @@ fn coordinate(joint: &MultibodyJoint, kind: JointKind) -> f64 {
 struct Stop {
     joint: usize,
     dof: usize,
+    /// The multibody link whose joint coordinate it is, and the joint's kind.
+    link: usize,
+    kind: JointKind,
     lower: f64,
     upper: f64,
 }
 
-/// The joint stops of the free joints, enforced after rapier's step as inelastic, speculative
-/// velocity constraints (see [`Stops::enforce`]).
+/// The joint stops of the free joints, enforced after rapier's step as inelastic constraints
+/// (see [`Stops::enforce`]).
 #[derive(Clone, Debug, Default)]
 struct Stops {
     stops: Vec<Stop>,
-    /// The DoF couplings (leader dof, follower dof, multiplier) a stop impulse must keep.
+    /// The DoF couplings (leader dof, follower dof, multiplier) a stop must keep.
     couplings: Vec<(usize, usize, f64)>,
     /// Whether the last `enforce` changed the multibody's state.
     moved: bool,
-    /// Active stops (index into `stops`) and the sign their impulse must have.
-    active: Vec<(usize, f64)>,
+    /// Stops past their limit after rapier's step (index into `stops`, the sign the stop's
+    /// impulse must have, and whether its velocity points out of the range).
+    active: Vec<(usize, f64, bool)>,
+    q_star: Vec<f64>,
     v_star: Vec<f64>,
-    v_new: Vec<f64>,
+    dv: Vec<f64>,
+    dq: Vec<f64>,
     responses: Vec<nalgebra::DVector<f64>>,
 }
 
 /// The most active-set passes a step's stop solve may take.
 const STOP_PASSES: usize = 32;
 
+/// The rows of a stop solve: the active stops' dofs, then the couplings `e_f − m e_l`.
+struct Rows<'a> {
+    stops: &'a [Stop],
+    active: &'a [(usize, f64, bool)],
+    couplings: &'a [(usize, usize, f64)],
+}
+
+impl Rows<'_> {
+    fn len(&self) -> usize {
+        self.active.len() + self.couplings.len()
+    }
+
+    /// Row `r` applied to the generalized vector `x`.
+    fn dot(&self, r: usize, x: &[f64]) -> f64 {
+        if r < self.active.len() {
+            x[self.stops[self.active[r].0].dof]
+        } else {
+            let (kl, kf, m) = self.couplings[r - self.active.len()];
+            x[kf] - m * x[kl]
+        }
+    }
+
+    /// Adds `a` times row `r`, as a generalized vector, into `x`.
+    fn add_to(&self, r: usize, a: f64, x: &mut nalgebra::DVector<f64>) {
+        if r < self.active.len() {
+            x[self.stops[self.active[r].0].dof] += a;
+        } else {
+            let (kl, kf, m) = self.couplings[r - self.active.len()];
+            x[kf] += a;
+            x[kl] -= a * m;
+        }
+    }
+}
+
+/// The minimum-norm least-squares solution of `d x = b` (a stop that a coupling already holds
+/// makes the rows dependent).
+fn solve_rows(
+    d: nalgebra::DMatrix<f64>,
+    b: nalgebra::DVector<f64>,
+) -> Option<nalgebra::DVector<f64>> {
+    let svd = d.svd(true, true);
+    let eps = 1e-12 * svd.singular_values.max();
+    svd.solve(&b, eps)
+        .ok()
+        .filter(|x| x.iter().all(|v| v.is_finite()))
+}
+
 impl Stops {
-    fn new(model: &Model, scenario: &Scenario, dof: &[Option<usize>]) -> Stops {
+    fn new(model: &Model, scenario: &Scenario, dof: &[Option<usize>], mb_link: &[usize]) -> Stops {
         let mut s = Stops::default();
         for (j, joint) in model.joints.iter().enumerate() {
             if let (Drive::Effort { .. }, Some(k), Some(l)) =
@@ -817,6 +870,8 @@ impl Stops {
                 s.stops.push(Stop {
                     joint: j,
                     dof: k,
+                    link: mb_link[joint.child],
+                    kind: joint.kind,
                     lower: l.lower,
                     upper: l.upper,
                 });
@@ -835,37 +890,36 @@ impl Stops {
         s
     }
 
-    /// Where stop `s` would take joint velocity `v` (from `q` over `dt`): `None` inside its
-    /// limits, else the velocity that lands the joint on the limit it would pass and the sign
-    /// the stop's impulse must have (a stop only pushes).
-    fn violation(s: &Stop, q: f64, v: f64, dt: f64) -> Option<(f64, f64)> {
-        let next = q + dt * v;
-        if next > s.upper {
-            Some(((s.upper - q).max(0.0) / dt, -1.0))
-        } else if next < s.lower {
-            Some(((s.lower - q).min(0.0) / dt, 1.0))
+    /// Whether stop `s` at position `q` lies past a limit: the sign its impulse must have (a
+    /// stop only pushes) and whether the velocity `v` points further out.
+    fn violation(s: &Stop, q: f64, v: f64) -> Option<(f64, bool)> {
+        if q > s.upper {
+            Some((-1.0, v > 0.0))
+        } else if q < s.lower {
+            Some((1.0, v < 0.0))
         } else {
             None
         }
     }
 
-    /// Enforces the stops on the step rapier just took from the joint positions `q` (at t_n).
+    /// Enforces the stops on the step rapier just took.
     ///
-    /// rapier's step gave the velocities `v*` and positions `q + dt·v*` (semi-implicit Euler).
-    /// Every stopped joint `j` that `v*` would take past a limit gets the velocity that lands it
-    /// exactly on the limit (zero once it rests there: the stop is inelastic), through a
-    /// generalized impulse `λ_j` along its dof; every DoF coupling keeps its velocity. The
-    /// impulses solve `R A⁻¹ Rᵀ λ = b` (R: the rows of the active stops and the couplings, A:
-    /// rapier's augmented mass of the step, b: the velocity changes wanted), with an active set
-    /// that drops a stop whose impulse would pull and adds one the new velocities would pass.
-    /// The velocities become `v* + A⁻¹ Rᵀ λ` and the positions move by `dt` times the change,
-    /// which is the step rapier would have taken with the impulses applied. The stop's
-    /// generalized force over the step, `λ_j / dt`, goes to `force[j]`.
+    /// rapier's step left the velocities `v*` and the positions `q*`. Every stopped joint that
+    /// `q*` puts past a limit is set back on the limit, and if its velocity points further out
+    /// that velocity becomes zero: the stop is inelastic. The velocity change is a generalized
+    /// impulse `λ` along the stopped dofs, `Δv = A⁻¹ Rᵀ λ`, and the position change
+    /// `Δq = A⁻¹ Rᵀ μ` is distributed the same way, with R the rows of the active stops and of
+    /// the DoF couplings (which keep their velocities and positions) and A rapier's augmented
+    /// mass of the step. `R A⁻¹ Rᵀ` is solved in the least-squares sense, since a stop that a
+    /// coupling already holds makes the rows dependent. A stop whose impulse would pull is left
+    /// out of the velocity rows; a stop the corrected positions would pass joins. With one
+    /// rapier substep (`q* = q + dt·v*`) this is the step rapier would have taken had the
+    /// impulse acted in it: the joint lands on its limit, at rest. The stop's generalized force
+    /// over the step, `λ_j / dt`, goes to `force[j]`.
     fn enforce(
         &mut self,
         mb: &mut Multibody,
         bodies: &RigidBodySet,
-        q: &[f64],
         dt: f64,
         force: &mut [f64],
     ) -> std::result::Result<(), String> {
@@ -877,116 +931,125 @@ impl Stops {
         let n = mb.ndofs();
         self.v_star.clear();
         self.v_star.extend(mb.generalized_velocity().iter());
+        self.q_star.clear();
+        for st in &self.stops {
+            let link = mb
+                .link(st.link)
+                .ok_or("a stopped joint's link is missing")?;
+            self.q_star.push(coordinate(link.joint(), st.kind));
+        }
         self.active.clear();
-        for (i, s) in self.stops.iter().enumerate() {
-            if let Some((_, sign)) = Self::violation(s, q[s.joint], self.v_star[s.dof], dt) {
-                self.active.push((i, sign));
+        for (i, st) in self.stops.iter().enumerate() {
+            if let Some((sign, out)) = Self::violation(st, self.q_star[i], self.v_star[st.dof]) {
+                self.active.push((i, sign, out));
             }
         }
         if self.active.is_empty() {
             return Ok(());
         }
         let mut lambda = nalgebra::DVector::<f64>::zeros(0);
-        let mut solved = false;
+        let mut settled = false;
         for _ in 0..STOP_PASSES {
-            let rows = self.active.len() + self.couplings.len();
+            let rows = Rows {
+                stops: &self.stops,
+                active: &self.active,
+                couplings: &self.couplings,
+            };
+            let nr = rows.len();
             // A⁻¹ Rᵀ, one column per row.
             self.responses
-                .resize_with(rows, || nalgebra::DVector::zeros(n));
-            for (r, resp) in self.responses.iter_mut().enumerate().take(rows) {
+                .resize_with(nr, || nalgebra::DVector::zeros(n));
+            for (r, resp) in self.responses.iter_mut().enumerate().take(nr) {
                 resp.resize_vertically_mut(n, 0.0);
                 resp.fill(0.0);
-                if r < self.active.len() {
-                    resp[self.stops[self.active[r].0].dof] = 1.0;
-                } else {
-                    let (kl, kf, m) = self.couplings[r - self.active.len()];
-                    resp[kf] = 1.0;
-                    resp[kl] -= m;
-                }
+                rows.add_to(r, 1.0, resp);
                 mb.solve_augmented_mass(resp);
             }
-            let row_dot = |r: usize, x: &nalgebra::DVector<f64>| -> f64 {
-                if r < self.active.len() {
-                    x[self.stops[self.active[r].0].dof]
-                } else {
-                    let (kl, kf, m) = self.couplings[r - self.active.len()];
-                    x[kf] - m * x[kl]
-                }
-            };
-            let mut d = nalgebra::DMatrix::<f64>::zeros(rows, rows);
-            let mut b = nalgebra::DVector::<f64>::zeros(rows);
-            for a in 0..rows {
-                for c in 0..rows {
-                    d[(a, c)] = row_dot(a, &self.responses[c]);
-                }
-                if a < self.active.len() {
-                    let s = &self.stops[self.active[a].0];
-                    let target = Self::violation(s, q[s.joint], self.v_star[s.dof], dt)
-                        .map_or(self.v_star[s.dof], |(t, _)| t);
-                    // At the limit the joint may not go on; at rest beyond it (rounding) it stays.
-                    b[a] = target - self.v_star[s.dof];
+            let mut d = nalgebra::DMatrix::<f64>::zeros(nr, nr);
+            for a in 0..nr {
+                for c in 0..nr {
+                    d[(a, c)] = rows.dot(a, self.responses[c].as_slice());
                 }
             }
-            lambda = match d.clone().lu().solve(&b) {
-                Some(x) if x.iter().all(|v| v.is_finite()) => x,
-                _ => d
-                    .svd(true, true)
-                    .solve(&b, 1e-14)
-                    .map_err(|e| format!("the joint stops' impulses could not be solved: {e}"))?,
-            };
-            // A stop that would pull lets go.
+            // Velocities: the outward-moving stops to rest, the others without an impulse
+            // (their rows and columns zeroed), the couplings unchanged.
+            let mut dv_d = d.clone();
+            let mut b = nalgebra::DVector::<f64>::zeros(nr);
+            for (a, &(i, _, out)) in self.active.iter().enumerate() {
+                if out {
+                    b[a] = -self.v_star[self.stops[i].dof];
+                } else {
+                    dv_d.row_mut(a).fill(0.0);
+                    dv_d.column_mut(a).fill(0.0);
+                }
+            }
+            lambda = solve_rows(dv_d, b).ok_or("the joint stops' impulses could not be solved")?;
+            // Positions: every active stop back on its limit, the couplings unchanged.
+            let mut p = nalgebra::DVector::<f64>::zeros(nr);
+            for (a, &(i, _, _)) in self.active.iter().enumerate() {
+                let st = &self.stops[i];
+                let q = self.q_star[i];
+                p[a] = if q > st.upper {
+                    st.upper - q
+                } else {
+                    st.lower - q
+                };
+            }
+            let mu = solve_rows(d, p).ok_or("the joint stops' positions could not be solved")?;
+            // A stop whose impulse would pull lets go of the velocity (it stays on the limit).
             let pulling = (0..self.active.len())
-                .filter(|&a| lambda[a] * self.active[a].1 < 0.0)
+                .filter(|&a| self.active[a].2 && lambda[a] * self.active[a].1 < 0.0)
                 .max_by(|&a, &c| {
                     (lambda[a] * self.active[a].1)
                         .abs()
                         .total_cmp(&(lambda[c] * self.active[c].1).abs())
                 });
             if let Some(a) = pulling {
-                self.active.remove(a);
-                if self.active.is_empty() {
-                    return Ok(());
-                }
+                self.active[a].2 = false;
                 continue;
             }
-            self.v_new.clone_from(&self.v_star);
-            for (r, resp) in self.responses.iter().enumerate().take(rows) {
+            self.dv.clear();
+            self.dv.resize(n, 0.0);
+            self.dq.clear();
+            self.dq.resize(n, 0.0);
+            for (r, resp) in self.responses.iter().enumerate().take(nr) {
                 for k in 0..n {
-                    self.v_new[k] += lambda[r] * resp[k];
+                    self.dv[k] += lambda[r] * resp[k];
+                    self.dq[k] += mu[r] * resp[k];
                 }
             }
-            // A stop the new velocities would pass joins.
+            // A stop the corrected positions would pass joins.
             let before = self.active.len();
-            for (i, s) in self.stops.iter().enumerate() {
-                if self.active.iter().any(|&(a, _)| a == i) {
+            for (i, st) in self.stops.iter().enumerate() {
+                if self.active.iter().any(|&(a, _, _)| a == i) {
                     continue;
                 }
-                if let Some((_, sign)) = Self::violation(s, q[s.joint], self.v_new[s.dof], dt) {
-                    self.active.push((i, sign));
+                let q = self.q_star[i] + self.dq[st.dof];
+                let v = self.v_star[st.dof] + self.dv[st.dof];
+                if let Some((sign, out)) = Self::violation(st, q, v) {
+                    self.active.push((i, sign, out));
                 }
             }
             if self.active.len() == before {
-                solved = true;
+                settled = true;
                 break;
             }
         }
-        if !solved {
+        if !settled {
             return Err(format!(
                 "the joint stops' active set did not settle in {STOP_PASSES} passes"
             ));
         }
-        for (a, &(i, _)) in self.active.iter().enumerate() {
+        for (a, &(i, _, _)) in self.active.iter().enumerate() {
             force[self.stops[i].joint] = lambda[a] / dt;
         }
-        let mut disp = vec![0.0; n];
         {
             let mut v = mb.generalized_velocity_mut();
             for k in 0..n {
-                disp[k] = dt * (self.v_new[k] - self.v_star[k]);
-                v[k] = self.v_new[k];
+                v[k] = self.v_star[k] + self.dv[k];
             }
         }
-        mb.apply_displacements(&disp);
+        mb.apply_displacements(&self.dq);
         mb.forward_kinematics(bodies, false);
         self.moved = true;
         Ok(())

@@ -541,3 +541,41 @@ fn a_free_joint_stops_at_its_limits() {
         report.warnings
     );
 }
+
+/// Two stops that meet at once on one coupled degree of freedom: the three-finger gripper's
+/// leader reaches +0.05 m exactly when its 2× follower reaches +0.1 m (near t = 0.325 s for
+/// q_l = 0.4 (t − sin(5t)/5), M = 1 kg), with two couplings solved by rapier's Gauss–Seidel
+/// passes (64 substeps a step). While F = 2 sin 5t pushes on (until π/5 s) the fingers rest on
+/// the stops, and the stops' generalized force on the leader's coordinate, by virtual work
+/// λ_l + 2 λ_t − λ_r, balances F. How it splits between the two redundant stops is
+/// indeterminate (statically, as for any redundant support), so only the sum is asserted.
+/// The bounds are the coupling solver's level (see
+/// `two_mimic_followers_share_one_effort_driven_leader`), not rounding.
+#[test]
+fn redundant_stops_on_a_coupled_gripper_hold_it() {
+    let (model, scenario, l, r_) =
+        mimic_case("mimic_three_fingers.urdf", "effort = \"2*sin(5*t)\"", 0.6);
+    let t3 = model.joint_index("third_finger_joint").unwrap();
+    let mut sim = Simulation::new(model, scenario).unwrap();
+    let (mut worst_q, mut worst_v, mut worst_f, mut beyond) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    sim.run(|r| {
+        let (ql, qt) = (r.joints[l].position, r.joints[t3].position);
+        beyond = beyond.max(ql - 0.05).max(qt - 0.1);
+        if (0.34..0.6).contains(&r.time) {
+            worst_q = worst_q.max((ql - 0.05).abs()).max((qt - 0.1).abs());
+            worst_v = worst_v.max(r.joints[l].velocity.abs());
+            let lam = |j: usize| r.wrenches[j].limit;
+            let force = 2.0 * (5.0 * r.time).sin();
+            worst_f = worst_f.max((lam(l) + 2.0 * lam(t3) - lam(r_) + force).abs());
+        }
+        Ok(())
+    })
+    .unwrap();
+    println!(
+        "redundant stops: beyond {beyond:.1e} m, off the stops {worst_q:.1e} m, velocity {worst_v:.1e} m/s, force balance {worst_f:.1e} N"
+    );
+    assert!(beyond < 1e-8, "passed a stop by {beyond:e} m");
+    assert!(worst_q < 1e-8, "off the stops at rest by {worst_q:e} m");
+    assert!(worst_v < 1e-8, "velocity at rest {worst_v:e} m/s");
+    assert!(worst_f < 1e-6, "stops' force off −F by {worst_f:e} N");
+}
