@@ -262,7 +262,7 @@ impl Compiled {
             depth = depth.max(d);
         }
         // Deeper programs stay with exmex (the evaluator's stack is fixed).
-        (d == 1 && depth as usize <= STACK).then(|| Compiled { code: p.out })
+        (d == 1 && depth as usize <= STACK).then_some(Compiled { code: p.out })
     }
 
     /// Compiles `text` and keeps the program only if it agrees with `reference` (exmex's own

@@ -849,7 +849,7 @@ impl RunLog {
 
     /// True if step `step` is one that is logged.
     pub fn logs_step(&self, step: usize) -> bool {
-        step % self.stride == 0
+        step.is_multiple_of(self.stride)
     }
 
     fn failure(&self) -> Error {

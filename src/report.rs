@@ -47,6 +47,9 @@ pub struct JointReport {
     pub velocity: f64,
     pub acceleration: f64,
     pub actuation: f64,
+    /// The joint stop's part of the axial component (N·m or N): nonzero only for a free joint
+    /// on its `<limit>` (see [`JointWrench::limit`]).
+    pub limit: f64,
     pub force: [f64; 3],
     pub torque: [f64; 3],
     pub force_world: [f64; 3],
@@ -287,6 +290,7 @@ fn joint_reports(
                 velocity: s.velocity,
                 acceleration: s.acceleration,
                 actuation: w.actuation,
+                limit: w.limit,
                 force: arr(&w.force),
                 torque: arr(&w.torque),
                 force_world: arr(&w.force_world),
@@ -403,15 +407,15 @@ pub fn simulate_with(
     // About a thousand points a line: smooth to the eye, small files.
     let plot_stride = (n / 1000).max(1);
     let outcome = sim.run(|r| {
-        if let Some(flag) = options.interrupt {
-            if flag.load(std::sync::atomic::Ordering::Relaxed) {
-                return Err(Error::Interrupted { time: r.time });
-            }
+        if let Some(flag) = options.interrupt
+            && flag.load(std::sync::atomic::Ordering::Relaxed)
+        {
+            return Err(Error::Interrupted { time: r.time });
         }
-        if let Some(p) = options.progress {
-            if r.step % 1024 == 0 || r.step == n {
-                p(r.step, n);
-            }
+        if let Some(p) = options.progress
+            && (r.step % 1024 == 0 || r.step == n)
+        {
+            p(r.step, n);
         }
         sizing.record(&model, r);
         let (refw, lagrange) = if use_reference {
@@ -577,6 +581,14 @@ impl RunReport {
                     s,
                     "  {:<10} {:<10} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
                     j.name, j.kind, j.position, j.velocity, j.acceleration, j.actuation
+                );
+            }
+            for j in tr.joints.iter().filter(|j| j.limit != 0.0) {
+                let unit = if j.kind == "prismatic" { "N" } else { "N*m" };
+                let _ = writeln!(
+                    s,
+                    "  {} is on its joint stop, which carries {:.6} {unit} along the axis (not in its actuation)",
+                    j.name, j.limit
                 );
             }
             let _ = writeln!(

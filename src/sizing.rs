@@ -181,7 +181,7 @@ impl Sizing {
             .max(5);
         let _ = writeln!(
             s,
-            "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12} {:>12}  {}",
+            "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12} {:>12}  rating",
             "joint",
             "peak|effort|",
             "at t (s)",
@@ -191,8 +191,7 @@ impl Sizing {
             "energy J",
             "net work J",
             "bearing F N",
-            "bearing M Nm",
-            "rating"
+            "bearing M Nm"
         );
         for j in &self.joints {
             let verdict = if !j.has_rating() {

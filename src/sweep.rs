@@ -756,8 +756,11 @@ pub fn add_point_mass(link: &mut crate::model::Link, m: f64, p: &Vector3<f64>) {
     link.mass = total;
 }
 
+/// A named sizing quantity of a joint, for the worst cases.
+type Quantity = (&'static str, fn(&JointSizing) -> f64);
+
 /// The sizing columns of each joint, in CSV order: (suffix, value).
-fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 15] {
+fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 17] {
     let margin = |c: Option<crate::sizing::LimitCheck>| c.map(|c| c.margin).unwrap_or(f64::NAN);
     // A fixed joint has no effort, velocity or power: those columns stay empty.
     let m = |x: f64| if j.kind == "fixed" { f64::NAN } else { x };
@@ -777,10 +780,12 @@ fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 15] {
         ("peak_constraint_moment_t", j.peak_constraint_moment.time),
         ("effort_margin", margin(j.effort_limit)),
         ("velocity_margin", margin(j.velocity_limit)),
+        ("peak_stop_load", m(j.peak_stop_load.value)),
+        ("stop_impulse", m(j.stop_impulse)),
     ]
 }
 
-const COLUMN_SUFFIXES: [&str; 15] = [
+const COLUMN_SUFFIXES: [&str; 17] = [
     "peak_effort",
     "peak_effort_t",
     "rms_effort",
@@ -796,6 +801,8 @@ const COLUMN_SUFFIXES: [&str; 15] = [
     "peak_constraint_moment_t",
     "effort_margin",
     "velocity_margin",
+    "peak_stop_load",
+    "stop_impulse",
 ];
 
 fn out_err(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -928,16 +935,17 @@ impl SweepResult {
         std::fs::write(path, text).map_err(|e| out_err(path, e))
     }
 
-    /// Per joint, the worst peak effort, velocity, power and bearing loads over the finished
+    /// Per joint, the worst peak effort, velocity, power, bearing and stop loads over the finished
     /// runs, with the parameter values of the run where each happened.
     pub fn worst(&self) -> Vec<Worst> {
         let mut out = Vec::new();
-        let quantities: [(&'static str, fn(&JointSizing) -> f64); 5] = [
+        let quantities: [Quantity; 6] = [
             ("peak_effort", |j| j.peak_effort.value),
             ("peak_velocity", |j| j.peak_velocity.value),
             ("peak_power", |j| j.peak_power.value),
             ("peak_constraint_force", |j| j.peak_constraint_force.value),
             ("peak_constraint_moment", |j| j.peak_constraint_moment.value),
+            ("peak_stop_load", |j| j.peak_stop_load.value),
         ];
         let kinds = self.joint_kinds();
         for (ji, name) in self.joints.iter().enumerate() {

@@ -362,7 +362,7 @@ fn cli_crash(case: &Case) -> Option<String> {
             problems.push(format!("stderr contains {bad:?}"));
         }
     }
-    if !out.status.success() && !(stderr.contains("error") && stderr.contains(case.file)) {
+    if !out.status.success() && (!stderr.contains("error") || !stderr.contains(case.file)) {
         problems.push("failed without an error message naming the file".to_string());
     }
     (!problems.is_empty()).then(|| {

@@ -719,8 +719,11 @@ fn channels_have_the_schemas_foxglove_needs() {
     cleanup(&[&path]);
 }
 
+/// (where in the layout, path) pairs.
+type Paths = Vec<(String, String)>;
+
 /// The layout's plot paths and 3D topics: (where in the layout, path).
-fn layout_paths(layout: &serde_json::Value) -> (Vec<(String, String)>, Vec<(String, String)>) {
+fn layout_paths(layout: &serde_json::Value) -> (Paths, Paths) {
     fn walk(
         v: &serde_json::Value,
         at: &str,

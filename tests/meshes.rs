@@ -60,7 +60,7 @@ fn meshes_are_found_by_package_path_and_relative_path() {
             let scene = foxglove::messages::SceneUpdate::decode(&m.data[..]).unwrap();
             for e in &scene.entities {
                 for model in &e.models {
-                    urls.push((e.frame_id.clone(), model.url.clone(), model.scale.clone()));
+                    urls.push((e.frame_id.clone(), model.url.clone(), model.scale));
                 }
             }
         }

@@ -194,7 +194,11 @@ impl Track {
     }
 
     fn err(&mut self, t: f64, err: f64, mag: f64) {
-        if !(err <= self.max_err) || self.at.is_nan() {
+        if !matches!(
+            err.partial_cmp(&self.max_err),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        ) || self.at.is_nan()
+        {
             self.max_err = err;
             self.at = t;
         }
@@ -237,7 +241,10 @@ fn check(tracks: &[Track], tol: f64) {
     for t in tracks {
         println!("{}", t.line());
         assert!(t.samples > 0, "{}: no samples", t.name);
-        if !(t.relative() <= tol) {
+        if !matches!(
+            t.relative().partial_cmp(&tol),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        ) {
             failed.push(t.line());
         }
     }

@@ -152,6 +152,14 @@ fn a_pendulum_swings_into_its_stop_and_rests_on_it() {
         pivot.stop_impulse
     );
     assert!(report.sizing.to_table().contains("joint stop of pivot"));
+    // At the end of the run (t = 1.5 s) the pendulum rests on its stop: the report says so,
+    // with the holding load as the wrench's `limit` part, and the JSON carries it.
+    let end = &report.times[0].joints[0];
+    assert!((end.limit - hold).abs() < 1e-9, "{}", end.limit);
+    assert!(report.to_table().contains("pivot is on its joint stop"));
+    let json = serde_json::to_value(&report).unwrap();
+    let limit = json["times"][0]["joints"][0]["limit"].as_f64().unwrap();
+    assert!((limit - hold).abs() < 1e-9, "{limit}");
 }
 
 /// A free joint that would start outside its limits is refused, naming the joint.
