@@ -1671,3 +1671,86 @@ fn a_write_error_is_a_clear_error() {
     let dir = std::env::temp_dir();
     expect_log_error(&dir);
 }
+
+/// A run with free joints logs the reference motion and the deviation from it: the
+/// cart-pendulum (robots/cart_pendulum.toml, 0.5 s at dt = 1e-3, logged at 100 Hz). The pivot's
+/// `/analytic/joint_states` position must be the closed form, (m l² + I) θ̈ = −m g l sin θ −
+/// m l ẍ cos θ with x = 0.2 sin 3t (the file's axis makes these signs exact), integrated here
+/// by RK4 at 1e-5 s; the reference's own RK4 at 1 ms is within ~1e-10 of it. `/error/joint_states`
+/// must be `/joint_states` minus it, and the pivot's `/wrench` carries a `limit` of 0 (no stop).
+#[test]
+fn the_reference_motion_and_its_deviation_are_logged() {
+    let path_toml = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/cart_pendulum.toml");
+    let f = kinetostat::scenario_file::ScenarioFile::read(&path_toml).unwrap();
+    let mut sc = f.scenario.clone();
+    sc.dt = 1e-3;
+    sc.duration = 0.5;
+    let path = tmp_path("reference_motion");
+    run_logged(&f.model, &sc, &path, Some(100.0), None).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let s = summary(&bytes);
+    let desc = descriptors(&s);
+    let msgs = messages(&bytes);
+    let topics = by_topic(&msgs);
+    let pivot_of = |m: &mcap::Message| -> (f64, f64) {
+        let d = &desc[&m.channel.schema.as_ref().unwrap().id];
+        let msg = decode_pb(d, &m.data, &m.channel.topic);
+        let joints = list_of(&msg, "joints", &m.channel.topic);
+        let pivot = joints
+            .iter()
+            .filter_map(|v| v.as_message())
+            .find(|j| str_of(j, "name", "joint") == "pivot")
+            .expect("the pivot is in the message")
+            .clone();
+        (
+            f64_of(&pivot, "position", "pivot"),
+            f64_of(&pivot, "velocity", "pivot"),
+        )
+    };
+    let (sim, refm, err) = (
+        &topics["/joint_states"],
+        &topics["/analytic/joint_states"],
+        &topics["/error/joint_states"],
+    );
+    assert_eq!(refm.len(), 51, "one reference message per logged instant");
+    assert_eq!(err.len(), refm.len());
+    // The closed form by RK4.
+    let (m, l, i, g) = (1.0, 0.5, 1e-6, 9.81);
+    let acc = |t: f64, th: f64| {
+        let xdd = -1.8 * (3.0 * t).sin();
+        (-m * g * l * th.sin() - m * l * xdd * th.cos()) / (m * l * l + i)
+    };
+    let h = 1e-5;
+    let (mut t, mut th, mut om) = (0.0f64, 0.0f64, 0.0f64);
+    let mut worst = 0.0f64;
+    for ((ms, mr), me) in sim.iter().zip(refm.iter()).zip(err.iter()) {
+        let at = ms.log_time as f64 * 1e-9;
+        while t < at - 0.5 * h {
+            let k1 = (om, acc(t, th));
+            let k2 = (om + 0.5 * h * k1.1, acc(t + 0.5 * h, th + 0.5 * h * k1.0));
+            let k3 = (om + 0.5 * h * k2.1, acc(t + 0.5 * h, th + 0.5 * h * k2.0));
+            let k4 = (om + h * k3.1, acc(t + h, th + h * k3.0));
+            th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+            t += h;
+        }
+        assert_eq!(ms.log_time, mr.log_time);
+        assert_eq!(ms.log_time, me.log_time);
+        let (qs, vs) = pivot_of(ms);
+        let (qr, vr) = pivot_of(mr);
+        let (qe, ve) = pivot_of(me);
+        worst = worst.max((qr - th).abs()).max((vr - om).abs());
+        assert_eq!(qe, qs - qr, "position deviation at t = {at}");
+        assert_eq!(ve, vs - vr, "velocity deviation at t = {at}");
+    }
+    assert!(
+        worst < 1e-8,
+        "reference motion off the closed form by {worst:e}"
+    );
+    for m in &topics["/wrench/pivot"] {
+        let d = &desc[&m.channel.schema.as_ref().unwrap().id];
+        let msg = decode_pb(d, &m.data, "/wrench/pivot");
+        assert_eq!(f64_of(&msg, "limit", "/wrench/pivot"), 0.0);
+    }
+    cleanup(&[&path]);
+}
