@@ -3,44 +3,25 @@
 //! joints' accelerations handed to rapier (right) and without them (rapier's unpatched
 //! behaviour, wrong), in one run.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use kinetostat::scenario_file::ScenarioFile;
-use kinetostat::sim::Simulation;
-use std::hint::black_box;
-use std::path::Path;
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+mod common;
 
-fn time_steps(iters: u64, hybrid: bool) -> Duration {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/ur5_hybrid.toml");
-    let f = ScenarioFile::read(&path).unwrap();
-    let model = Arc::new(f.model);
-    let steps = f.scenario.num_steps() as u64;
-    let mut total = Duration::ZERO;
-    let mut done = 0u64;
-    while done < iters {
-        let mut sim = Simulation::new(model.clone(), f.scenario.clone()).unwrap();
-        sim.set_hybrid_accelerations(hybrid);
-        let n = (iters - done).min(steps);
-        let start = Instant::now();
-        for _ in 0..n {
-            black_box(sim.advance().unwrap());
-        }
-        total += start.elapsed();
-        done += n;
-    }
-    total
-}
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::time::Duration;
 
 fn bench(c: &mut Criterion) {
+    let (model, scenario) = common::robot_scenario("ur5_hybrid.toml");
     let mut g = c.benchmark_group("hybrid_step");
     g.measurement_time(Duration::from_secs(5));
-    g.bench_function("with_prescribed_accelerations", |b| {
-        b.iter_custom(|n| time_steps(n, true))
-    });
-    g.bench_function("without_them_as_before", |b| {
-        b.iter_custom(|n| time_steps(n, false))
-    });
+    for (name, hybrid) in [
+        ("with_prescribed_accelerations", true),
+        ("without_them_as_before", false),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter_custom(|n| {
+                common::time_steps(&model, &scenario, n, |s| s.set_hybrid_accelerations(hybrid))
+            })
+        });
+    }
     g.finish();
 }
 

@@ -1,42 +1,22 @@
 //! Per-step cost of the 6-axis arm (robots/ur5.toml: all six joints moving, payload at the
 //! flange), with every joint's reaction wrench, and with extraction off, in one run.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use kinetostat::scenario_file::ScenarioFile;
-use kinetostat::sim::Simulation;
-use std::hint::black_box;
-use std::path::Path;
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+mod common;
 
-fn time_steps(iters: u64, extract: bool) -> Duration {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/ur5.toml");
-    let f = ScenarioFile::read(&path).unwrap();
-    let model = Arc::new(f.model);
-    let steps = f.scenario.num_steps() as u64;
-    let mut total = Duration::ZERO;
-    let mut done = 0u64;
-    while done < iters {
-        let mut sim = Simulation::new(model.clone(), f.scenario.clone()).unwrap();
-        sim.set_extraction(extract);
-        let n = (iters - done).min(steps);
-        let start = Instant::now();
-        for _ in 0..n {
-            black_box(sim.advance().unwrap());
-        }
-        total += start.elapsed();
-        done += n;
-    }
-    total
-}
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::time::Duration;
 
 fn bench(c: &mut Criterion) {
+    let (model, scenario) = common::robot_scenario("ur5.toml");
     let mut g = c.benchmark_group("ur5_step");
     g.measurement_time(Duration::from_secs(5));
-    g.bench_function("with_reactions", |b| b.iter_custom(|n| time_steps(n, true)));
-    g.bench_function("extraction_off", |b| {
-        b.iter_custom(|n| time_steps(n, false))
-    });
+    for (name, extract) in [("with_reactions", true), ("extraction_off", false)] {
+        g.bench_function(name, |b| {
+            b.iter_custom(|n| {
+                common::time_steps(&model, &scenario, n, |s| s.set_extraction(extract))
+            })
+        });
+    }
     g.finish();
 }
 
