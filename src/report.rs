@@ -116,6 +116,10 @@ pub struct JointError {
     /// As `position`, of the joint velocity (rad/s or m/s).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity: Option<f64>,
+    /// The joint is free (effort-driven or passive): its actuation, the applied effort less
+    /// damping, may be near zero, so the table measures its error against the joint's largest
+    /// load.
+    pub free: bool,
 }
 
 /// A whole run's report.
@@ -130,8 +134,8 @@ pub struct RunReport {
     /// What the simulation is compared with (`None` when the run skipped the reference).
     pub reference: Option<ReferenceKind>,
     pub times: Vec<TimeReport>,
-    /// Instants whose wrenches were left out of `max_error` because a joint stop took an
-    /// impact there (the motion errors keep every instant).
+    /// Instants whose wrenches and velocities were left out of `max_error` because a joint
+    /// stop took an impact there (the position errors keep every instant).
     #[serde(skip_serializing_if = "is_zero")]
     pub impact_steps_skipped: usize,
     /// The Runge–Kutta substep (s) of the forward-dynamics reference, where the run has one.
@@ -157,6 +161,8 @@ pub struct ErrorTracker {
     skip: usize,
     /// Steps whose wrenches were not compared because of a stop impact.
     skipped: usize,
+    /// The instant being recorded is one of them.
+    skipping: bool,
 }
 
 impl ErrorTracker {
@@ -176,20 +182,30 @@ impl ErrorTracker {
                     torque_scale: [0.0; 3],
                     position: None,
                     velocity: None,
+                    free: false,
                 })
                 .collect(),
             skip: 0,
             skipped: 0,
+            skipping: false,
         }
     }
 
     /// Notes a joint-stop impact at this instant, in the simulation or in the reference: the
-    /// simulation carries an impact's impulse in the wrench of the step it lands in (impulse
-    /// divided by dt), the reference in an instant between two steps, so their wrenches are
-    /// not comparable at this instant and the next. They are left out of the wrench errors
-    /// (and counted); the motion errors keep every step.
+    /// simulation lands a joint on its stop at the end of a step, the reference at the instant
+    /// it arrives, so for up to a step one of them has stopped and the other not: their
+    /// velocities differ by about the arrival velocity, and their wrenches by what that makes.
+    /// This instant and the next are left out of the wrench and velocity errors (and counted);
+    /// the position errors keep every instant.
     pub fn impact(&mut self) {
         self.skip = 2;
+    }
+
+    /// Marks the free joints of `scenario` (see [`JointError::free`]).
+    pub fn mark_free(&mut self, scenario: &Scenario) {
+        for (e, d) in self.errors.iter_mut().zip(&scenario.drives) {
+            e.free = matches!(d, crate::scenario::Drive::Effort { .. });
+        }
     }
 
     /// How many instants' wrenches were left out because of stop impacts.
@@ -199,7 +215,8 @@ impl ErrorTracker {
 
     /// Records one instant: simulated and reference wrenches, one per joint.
     pub fn record(&mut self, sim: &[JointWrench], reference: &[JointWrench]) {
-        if self.skip > 0 {
+        self.skipping = self.skip > 0;
+        if self.skipping {
             self.skip -= 1;
             self.skipped += 1;
             return;
@@ -217,13 +234,16 @@ impl ErrorTracker {
         }
     }
 
-    /// Records one instant's motion: simulated and reference joint states, one per joint.
+    /// Records one instant's motion: simulated and reference joint states, one per joint (after
+    /// [`Self::record`] of the same instant: velocities at a stop impact are left out).
     pub fn record_motion(&mut self, sim: &[JointState], reference: &[JointState]) {
         for ((s, r), e) in sim.iter().zip(reference).zip(&mut self.errors) {
             let p = e.position.get_or_insert(0.0);
             *p = p.max((s.position - r.position).abs());
             let v = e.velocity.get_or_insert(0.0);
-            *v = v.max((s.velocity - r.velocity).abs());
+            if !self.skipping {
+                *v = v.max((s.velocity - r.velocity).abs());
+            }
         }
     }
 
@@ -366,6 +386,7 @@ pub fn simulate_with(
     let mut reference = Reference::for_run(&model, &scenario)?;
     let seed_joints = reference.seed().map(|s| s.arm.joints);
     let mut tracker = ErrorTracker::new(&model);
+    tracker.mark_free(&scenario);
     let mut sizing = SizingTracker::new(&model);
     let use_reference = !options.skip_reference;
     let mut times = Vec::new();
@@ -425,12 +446,7 @@ pub fn simulate_with(
                 .zip(seed_joints)
                 .map(|((m12, f23), sj)| (sj[1], sj[2], m12, f23));
             let refw = reference.wrenches();
-            // The simulation lands a joint on its stop in a step where it still moved (beyond
-            // rounding: a joint resting on its stop may keep a velocity of a few ulps).
-            let landed = r.wrenches.iter().zip(&r.joints).any(|(w, s)| {
-                w.limit != 0.0 && s.velocity.abs() * dt > 1e-12 * (1.0 + s.position.abs())
-            });
-            if landed || reference.impact() {
+            if !r.impulses.is_empty() || reference.impact() {
                 tracker.impact();
             }
             tracker.record(&r.wrenches, refw);
@@ -628,7 +644,7 @@ impl RunReport {
         if let Some(errs) = &self.max_error {
             let _ = writeln!(
                 s,
-                "\nlargest |simulated - reference| over all {} steps; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout):",
+                "\nlargest |simulated - reference| over all {} steps; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
                 self.steps + 1,
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
@@ -641,7 +657,7 @@ impl RunReport {
             if self.impact_steps_skipped > 0 {
                 let _ = writeln!(
                     s,
-                    "  The wrench errors leave out {} instants at joint-stop impacts: the simulation puts an\n  impact's impulse into one step's wrench (impulse / dt), the reference into an instant.",
+                    "  The wrench and velocity errors leave out {} instants at joint-stop impacts: the\n  simulation stops a joint at the end of a step, the reference at the instant it arrives.",
                     self.impact_steps_skipped
                 );
             }
@@ -663,11 +679,15 @@ impl RunReport {
                     let b = b.max(floor);
                     if b > 0.0 { a / b } else { a }
                 };
+                let load = e
+                    .actuation_scale
+                    .max(max3(&e.force_scale))
+                    .max(max3(&e.torque_scale));
                 let _ = write!(
                     s,
                     "  {:<width$} actuation {:.2e}   force {:.2e}   torque {:.2e}",
                     e.name,
-                    rel(e.actuation, e.actuation_scale),
+                    rel(e.actuation, if e.free { load } else { e.actuation_scale }),
                     rel(max3(&e.force), max3(&e.force_scale)),
                     rel(max3(&e.torque), max3(&e.torque_scale)),
                 );

@@ -30,9 +30,12 @@
 //!   the DoF couplings keeping theirs (`Stops::enforce`). The stop is inelastic: the impulse
 //!   only ever takes kinetic energy away (it projects the velocity onto the allowed set in the
 //!   metric of the mass matrix), and it only pushes, so a joint leaves its stop as soon as the
-//!   dynamics pull it away. The stop's generalized force over the step, impulse / dt, is the
-//!   wrench's `limit` part, kept out of `actuation`: at rest it is the load the stop holds;
-//!   at the step of an impact it is the impact's impulse divided by dt.
+//!   dynamics pull it away. The impulse splits in two. The part that stops the velocity the
+//!   joint arrived with is an impact: it goes, with the impulse every joint passed in it, to
+//!   [`StepResult::impulses`], and the velocity jump it makes is left out of the step's
+//!   accelerations, so the wrenches of that step hold the smooth motion. The rest, divided
+//!   by dt, is the load the stop holds against the step's acceleration: the wrench's `limit`
+//!   part, kept out of `actuation`.
 //!
 //! The state at t_n that the reactions are computed from ([`crate::wrench`]) is: rapier's link
 //! poses and joint coordinates at t_n; for a prescribed joint, the law's own (symbolic)
@@ -112,6 +115,11 @@ pub struct StepResult {
     pub link_poses: Vec<Isometry3<f64>>,
     /// The external loads at this instant, resolved in world axes.
     pub loads: Vec<AppliedLoad>,
+    /// Empty, except in a step where a free joint hits a joint stop: then, per joint in model
+    /// order, the impulse it passed in the impact (force in N·s, moment in N·m·s; the same
+    /// convention as `wrenches`, with the stop's own impulse as `limit`). The wrenches of that
+    /// step hold the smooth motion only (see [`crate::sim`]).
+    pub impulses: Vec<JointWrench>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -171,6 +179,8 @@ pub struct Simulation {
     stops: Stops,
     /// Per joint: the stop's generalized force over the step just taken (N·m or N).
     stop_force: Vec<f64>,
+    /// Warnings known when the world is built.
+    notes: Vec<String>,
 }
 
 impl Simulation {
@@ -349,9 +359,16 @@ impl Simulation {
             limit_excursions: Vec::new(),
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
+            notes: Vec::new(),
             scenario,
         };
         sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
+        for st in sim.stops.stops.iter().filter(|st| st.lower == st.upper) {
+            sim.notes.push(format!(
+                "joint \"{}\" is free, but its <limit> range is [{}, {}], so its stops hold it still (a <limit> without lower and upper means [0, 0] before URDF 1.2)",
+                sim.model.joints[st.joint].name, st.lower, st.upper
+            ));
+        }
         // Initial joint positions (t = 0).
         let mut q0 = vec![0.0; sim.model.joints.len()];
         for (j, d) in sim.scenario.drives.iter().enumerate() {
@@ -418,9 +435,11 @@ impl Simulation {
         self.hybrid = on;
     }
 
-    /// Warnings about the run so far: prescribed motions that left their joint's limits.
+    /// Warnings about the run so far: free joints their stops hold still, and prescribed
+    /// motions that left their joint's limits.
     pub fn warnings(&self) -> Vec<String> {
-        self.limit_excursions
+        let excursions = self
+            .limit_excursions
             .iter()
             .enumerate()
             .filter_map(|(j, e)| {
@@ -433,7 +452,8 @@ impl Simulation {
                     )
                 })
             })
-            .collect()
+            .collect::<Vec<_>>();
+        self.notes.iter().cloned().chain(excursions).collect()
     }
 
     /// Index of the instant the next call to [`Self::advance`] reports.
@@ -627,6 +647,8 @@ impl Simulation {
                 for (k, x) in self.kin_acc.iter().enumerate() {
                     a[k] = if self.hybrid { *x } else { 0.0 };
                 }
+                self.stops.v_prev.clear();
+                self.stops.v_prev.extend(mb.generalized_velocity().iter());
             }
             self.pipeline.step(
                 self.gravity,
@@ -667,7 +689,10 @@ impl Simulation {
             let v = mb.generalized_velocity();
             for (j, d) in self.scenario.drives.iter().enumerate() {
                 if let (Drive::Effort { .. }, Some(k)) = (d, self.dof[j]) {
-                    self.qdd[j] = (v[k] - self.qd[j]) / dt;
+                    // An impact's velocity jump is not an acceleration: it is reported as
+                    // impulses (below), and the wrenches keep the smooth motion.
+                    let jump = self.stops.dv_impact.get(k).copied().unwrap_or(0.0);
+                    self.qdd[j] = (v[k] - jump - self.qd[j]) / dt;
                 }
             }
         }
@@ -703,6 +728,37 @@ impl Simulation {
             );
             // The stop's part of the axial component is its own, not the motor's.
             for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {
+                w.actuation -= s;
+                w.limit = *s;
+            }
+        }
+        // An impact at a stop: the impulses every joint passed (the Newton–Euler pass on the
+        // velocity jump alone: no velocity products, gravity or loads act in an instant).
+        self.result.impulses.clear();
+        if self.stops.impact {
+            let mut jump = vec![0.0; nj];
+            for (j, d) in self.dof.iter().enumerate() {
+                if let Some(k) = d {
+                    jump[j] = self.stops.dv_impact[*k];
+                }
+            }
+            let zero = vec![0.0; nj];
+            let mut motions = Vec::new();
+            wrench::link_motions(&self.model, &self.curr.poses, &zero, &jump, &mut motions);
+            wrench::reactions(
+                &self.model,
+                &self.curr.poses,
+                &motions,
+                &Vector3::zeros(),
+                &[],
+                &mut self.result.impulses,
+            );
+            for (w, s) in self
+                .result
+                .impulses
+                .iter_mut()
+                .zip(&self.stops.impact_impulse)
+            {
                 w.actuation -= s;
                 w.limit = *s;
             }
@@ -805,8 +861,15 @@ struct Stops {
     active: Vec<(usize, f64, bool)>,
     q_star: Vec<f64>,
     v_star: Vec<f64>,
+    /// The velocities at the start of the step.
+    v_prev: Vec<f64>,
     dv: Vec<f64>,
     dq: Vec<f64>,
+    /// The part of the step's velocity change that is an impact (per dof), and the stops'
+    /// impact impulses (per joint); `impact` when there was one.
+    dv_impact: Vec<f64>,
+    impact_impulse: Vec<f64>,
+    impact: bool,
     responses: Vec<nalgebra::DVector<f64>>,
 }
 
@@ -914,8 +977,11 @@ impl Stops {
     /// coupling already holds makes the rows dependent. A stop whose impulse would pull is left
     /// out of the velocity rows; a stop the corrected positions would pass joins. With one
     /// rapier substep (`q* = q + dt·v*`) this is the step rapier would have taken had the
-    /// impulse acted in it: the joint lands on its limit, at rest. The stop's generalized force
-    /// over the step, `λ_j / dt`, goes to `force[j]`.
+    /// impulse acted in it: the joint lands on its limit, at rest. The impulse splits, by the
+    /// same (linear) solve, into the part that stops the velocity `v` the step started with
+    /// (an impact: `impact_impulse`, and its velocity change `dv_impact`) and the part that
+    /// holds the joint against the step's acceleration, whose generalized force `λ_j / dt`
+    /// goes to `force[j]`.
     fn enforce(
         &mut self,
         mb: &mut Multibody,
@@ -925,10 +991,15 @@ impl Stops {
     ) -> std::result::Result<(), String> {
         force.fill(0.0);
         self.moved = false;
+        self.impact = false;
         if self.stops.is_empty() {
             return Ok(());
         }
         let n = mb.ndofs();
+        self.dv_impact.clear();
+        self.dv_impact.resize(n, 0.0);
+        self.impact_impulse.clear();
+        self.impact_impulse.resize(force.len(), 0.0);
         self.v_star.clear();
         self.v_star.extend(mb.generalized_velocity().iter());
         self.q_star.clear();
@@ -948,6 +1019,7 @@ impl Stops {
             return Ok(());
         }
         let mut lambda = nalgebra::DVector::<f64>::zeros(0);
+        let mut lambda_impact = nalgebra::DVector::<f64>::zeros(0);
         let mut settled = false;
         for _ in 0..STOP_PASSES {
             let rows = Rows {
@@ -983,13 +1055,28 @@ impl Stops {
                     dv_d.column_mut(a).fill(0.0);
                 }
             }
-            lambda = solve_rows(dv_d, b).ok_or("the joint stops' impulses could not be solved")?;
+            // The part of it that stops the velocity the joint arrived with (an impact), the
+            // rest holding it against the step's acceleration (a smooth load).
+            let mut b_impact = nalgebra::DVector::<f64>::zeros(nr);
+            for (a, &(i, _, out)) in self.active.iter().enumerate() {
+                let st = &self.stops[i];
+                let v0 = self.v_prev.get(st.dof).copied().unwrap_or(0.0);
+                if out && v0.abs() * dt > 1e-12 * (1.0 + self.q_star[i].abs()) {
+                    b_impact[a] = -v0;
+                }
+            }
+            lambda = solve_rows(dv_d.clone(), b)
+                .ok_or("the joint stops' impulses could not be solved")?;
+            lambda_impact = solve_rows(dv_d, b_impact)
+                .ok_or("the joint stops' impulses could not be solved")?;
             // Positions: every active stop back on its limit, the couplings unchanged.
             let mut p = nalgebra::DVector::<f64>::zeros(nr);
-            for (a, &(i, _, _)) in self.active.iter().enumerate() {
+            for (a, &(i, sign, _)) in self.active.iter().enumerate() {
+                // The limit the stop was found past (a stop that joined because the corrected
+                // positions pass it lies inside its range at q*).
                 let st = &self.stops[i];
                 let q = self.q_star[i];
-                p[a] = if q > st.upper {
+                p[a] = if sign < 0.0 {
                     st.upper - q
                 } else {
                     st.lower - q
@@ -1012,10 +1099,12 @@ impl Stops {
             self.dv.resize(n, 0.0);
             self.dq.clear();
             self.dq.resize(n, 0.0);
+            self.dv_impact.fill(0.0);
             for (r, resp) in self.responses.iter().enumerate().take(nr) {
                 for k in 0..n {
                     self.dv[k] += lambda[r] * resp[k];
                     self.dq[k] += mu[r] * resp[k];
+                    self.dv_impact[k] += lambda_impact[r] * resp[k];
                 }
             }
             // A stop the corrected positions would pass joins.
@@ -1041,7 +1130,10 @@ impl Stops {
             ));
         }
         for (a, &(i, _, _)) in self.active.iter().enumerate() {
-            force[self.stops[i].joint] = lambda[a] / dt;
+            let j = self.stops[i].joint;
+            force[j] = (lambda[a] - lambda_impact[a]) / dt;
+            self.impact_impulse[j] = lambda_impact[a];
+            self.impact |= lambda_impact[a] != 0.0;
         }
         {
             let mut v = mb.generalized_velocity_mut();

@@ -11,10 +11,13 @@
 //!   ∫ P dt;
 //! - the bearing loads: the peak magnitude of the constraint force and of the constraint moment
 //!   (the wrench minus its actuation, joint axes);
-//! - the joint stop's load (the wrench's `limit` part, for a free joint at a `<limit>`): its
-//!   peak |load| and the impulse ∫ |load| dt the stop took. While a joint rests on its stop the
-//!   load is what the stop holds; at an impact the step carries the impact's impulse divided by
-//!   dt, so the peak there grows as the step shrinks and the impulse is the number to size on.
+//! - the joint stop's load (the wrench's `limit` part, for a free joint resting on a
+//!   `<limit>`): its peak |load|, and the whole impulse the stop took, ∫ |load| dt plus the
+//!   impulses of its impacts;
+//! - impacts (a free joint hitting a stop, in this joint or another): the largest impulse the
+//!   joint passed in one, the magnitude of its force part (N·s) and of its moment part
+//!   (N·m·s). An impact of rigid bodies is an impulse, not a force: the step's wrenches hold the
+//!   smooth motion only, and these are the numbers to size the joint's bearings and stops on.
 //!
 //! Integrals use the trapezoidal rule on the step samples (error O(dt²) for smooth efforts).
 //! Where the URDF gives `<limit effort=… velocity=…>` (positive and finite), each joint gets a
@@ -103,8 +106,13 @@ pub struct JointSizing {
     pub peak_constraint_moment: Peak,
     /// Peak |joint stop load| (N·m or N); zero when the joint never touched a stop.
     pub peak_stop_load: Peak,
-    /// ∫ |joint stop load| dt (N·m·s or N·s): the impulse the stop took over the run.
+    /// ∫ |joint stop load| dt plus the stop's impact impulses (N·m·s or N·s): the impulse the
+    /// stop took over the run.
     pub stop_impulse: f64,
+    /// The largest |force| impulse (N·s) the joint passed in one impact at a stop, and when.
+    pub peak_impact_force: Peak,
+    /// The largest |moment| impulse (N·m·s) the joint passed in one impact, and when.
+    pub peak_impact_moment: Peak,
     /// The peak |effort| against `<limit effort>`, where the URDF gives one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effort_limit: Option<LimitCheck>,
@@ -254,16 +262,34 @@ impl Sizing {
             s,
             "  (effort in N*m for revolute joints and N for prismatic ones; velocity in rad/s or m/s)"
         );
-        for j in self.joints.iter().filter(|j| j.peak_stop_load.value > 0.0) {
+        for j in self
+            .joints
+            .iter()
+            .filter(|j| j.peak_stop_load.value > 0.0 || j.stop_impulse > 0.0)
+        {
             let _ = writeln!(
                 s,
-                "  joint stop of {}: peak load {:.6} {} at t = {} s, impulse {:.6} {}*s (an impact's step carries its impulse / dt)",
+                "  joint stop of {}: peak holding load {:.6} {} at t = {} s, impulse taken {:.6} {}*s (impacts included)",
                 j.name,
                 j.peak_stop_load.value,
                 j.effort_unit,
                 j.peak_stop_load.time,
                 j.stop_impulse,
                 j.effort_unit
+            );
+        }
+        for j in self
+            .joints
+            .iter()
+            .filter(|j| j.peak_impact_force.value > 0.0 || j.peak_impact_moment.value > 0.0)
+        {
+            let _ = writeln!(
+                s,
+                "  impact at a stop through {}: up to {:.6} N*s of force and {:.6} N*m*s of moment, at t = {} s",
+                j.name,
+                j.peak_impact_force.value,
+                j.peak_impact_moment.value,
+                j.peak_impact_force.time
             );
         }
         s
@@ -282,6 +308,8 @@ struct Acc {
     peak_cm: Peak,
     peak_stop: Peak,
     stop_impulse: f64,
+    peak_impact_force: Peak,
+    peak_impact_moment: Peak,
     /// Previous sample: (t, effort², |P|, P, |stop load|).
     prev: Option<(f64, f64, f64, f64, f64)>,
 }
@@ -311,6 +339,11 @@ impl SizingTracker {
         self.t1 = t;
         for (j, joint) in model.joints.iter().enumerate() {
             let a = &mut self.acc[j];
+            if let Some(i) = r.impulses.get(j) {
+                a.peak_impact_force.record(i.force.norm(), t);
+                a.peak_impact_moment.record(i.torque.norm(), t);
+                a.stop_impulse += i.limit.abs();
+            }
             let w = &r.wrenches[j];
             let (cf, cm) = w.constraint(joint.kind, &joint.axis);
             a.peak_cf.record(cf.norm(), t);
@@ -383,6 +416,8 @@ impl SizingTracker {
                     peak_constraint_moment: a.peak_cm,
                     peak_stop_load: a.peak_stop,
                     stop_impulse: a.stop_impulse,
+                    peak_impact_force: a.peak_impact_force,
+                    peak_impact_moment: a.peak_impact_moment,
                     effort_limit,
                     velocity_limit,
                 }

@@ -760,7 +760,7 @@ pub fn add_point_mass(link: &mut crate::model::Link, m: f64, p: &Vector3<f64>) {
 type Quantity = (&'static str, fn(&JointSizing) -> f64);
 
 /// The sizing columns of each joint, in CSV order: (suffix, value).
-fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 17] {
+fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 19] {
     let margin = |c: Option<crate::sizing::LimitCheck>| c.map(|c| c.margin).unwrap_or(f64::NAN);
     // A fixed joint has no effort, velocity or power: those columns stay empty.
     let m = |x: f64| if j.kind == "fixed" { f64::NAN } else { x };
@@ -782,10 +782,12 @@ fn joint_columns(j: &JointSizing) -> [(&'static str, f64); 17] {
         ("velocity_margin", margin(j.velocity_limit)),
         ("peak_stop_load", m(j.peak_stop_load.value)),
         ("stop_impulse", m(j.stop_impulse)),
+        ("peak_impact_force", j.peak_impact_force.value),
+        ("peak_impact_moment", j.peak_impact_moment.value),
     ]
 }
 
-const COLUMN_SUFFIXES: [&str; 17] = [
+const COLUMN_SUFFIXES: [&str; 19] = [
     "peak_effort",
     "peak_effort_t",
     "rms_effort",
@@ -803,6 +805,8 @@ const COLUMN_SUFFIXES: [&str; 17] = [
     "velocity_margin",
     "peak_stop_load",
     "stop_impulse",
+    "peak_impact_force",
+    "peak_impact_moment",
 ];
 
 fn out_err(path: &Path, e: impl std::fmt::Display) -> Error {

@@ -48,9 +48,9 @@ pub struct JointWrench {
     /// joint, force for a prismatic joint; zero for a fixed joint), less the joint stop's part.
     pub actuation: f64,
     /// The joint stop's part of the component along the axis (N·m or N): what the stop at a
-    /// `<limit>` of a free joint exerts while the joint rests against it, or the impulse of an
-    /// impact divided by the step. Zero away from the stops and for prescribed joints. The
-    /// whole axial component is `actuation + limit`.
+    /// `<limit>` of a free joint exerts while the joint rests against it (an impact is an
+    /// impulse, reported apart: [`crate::sim::StepResult::impulses`]). Zero away from the stops
+    /// and for prescribed joints. The whole axial component is `actuation + limit`.
     pub limit: f64,
 }
 

@@ -181,3 +181,122 @@ fn a_free_joint_starting_outside_its_limits_is_refused() {
         "{err}"
     );
 }
+
+/// Two stops that interact: the double pendulum (robots/double_pendulum.urdf) with both
+/// joints limited to [−0.6, 0.9], both passive, let go at (0.8, −0.5). Joints hit their stops,
+/// rest on them and leave them while the other swings. Whatever the sequence, no joint may
+/// leave its range or jump across it, and the mechanical energy may only drop (the stops are
+/// inelastic) beyond semi-implicit Euler's own excursion, bounded by dt·max|q̇·g(q)| (the
+/// modified energy H + (dt/2) q̇·∇V of the scheme; see the single pendulum above), doubled for
+/// the two joints. The energy is computed here from the URDF: ½ q̇ᵀ M q̇ with M from the
+/// Newton–Euler pass with unit accelerations, and −Σ m g·c over the links' centres of mass.
+#[test]
+fn interacting_stops_keep_the_joints_in_range_and_take_energy_only() {
+    use kinetostat::rnea::Rnea;
+    use kinetostat::wrench::JointWrench;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let text = std::fs::read_to_string(dir.join("double_pendulum.urdf")).unwrap();
+    let limited = text.replace(
+        "lower=\"-6.3\" upper=\"6.3\"",
+        "lower=\"-0.6\" upper=\"0.9\"",
+    );
+    assert_eq!(
+        limited.matches("lower=\"-0.6\"").count(),
+        2,
+        "both joints limited"
+    );
+    let model = Model::from_urdf_str(&limited, "double_pendulum_stops.urdf").unwrap();
+    let dt = 1e-4;
+    let mut sc = Scenario::hold_still(&model, dt, 3.0);
+    for (name, q0) in [("shoulder", 0.8), ("elbow", -0.5)] {
+        sc.set_drive(
+            &model,
+            name,
+            Drive::Effort {
+                effort: TimeFunction::constant(0.0),
+                q0,
+                v0: 0.0,
+            },
+        )
+        .unwrap();
+    }
+    let g = sc.gravity;
+    let nj = model.joints.len();
+    let mut rnea = Rnea::new(&model);
+    let mut out = vec![JointWrench::default(); nj];
+    let zero = vec![0.0; nj];
+    let mut energy_and_power = |q: &[f64], v: &[f64]| -> (f64, f64) {
+        let mut ke = 0.0;
+        for a in 0..nj {
+            let mut e = vec![0.0; nj];
+            e[a] = 1.0;
+            rnea.compute(
+                &model,
+                q,
+                &zero,
+                &e,
+                &nalgebra::Vector3::zeros(),
+                &[],
+                &mut out,
+            );
+            for b in 0..nj {
+                ke += 0.5 * v[b] * out[b].actuation * v[a];
+            }
+        }
+        let poses = model.forward_kinematics(q);
+        let pe: f64 = model
+            .links
+            .iter()
+            .zip(&poses)
+            .map(|(l, p)| -l.mass * g.dot(&(p * nalgebra::Point3::from(l.com)).coords))
+            .sum();
+        rnea.compute(&model, q, &zero, &zero, &g, &[], &mut out);
+        let p: f64 = (0..nj).map(|j| (v[j] * out[j].actuation).abs()).sum();
+        (ke + pe, p)
+    };
+    let mut sim = Simulation::new(Arc::new(model.clone()), sc).unwrap();
+    let (mut e0, mut rise, mut p_max) = (None, 0.0f64, 0.0f64);
+    let (mut worst_range, mut worst_jump, mut stops_seen) = (0.0f64, 0.0f64, [false; 2]);
+    let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+    sim.run(|r| {
+        let q: Vec<f64> = r.joints.iter().map(|s| s.position).collect();
+        let v: Vec<f64> = r.joints.iter().map(|s| s.velocity).collect();
+        let (e, p) = energy_and_power(&q, &v);
+        let e0 = *e0.get_or_insert(e);
+        rise = rise.max(e - e0);
+        p_max = p_max.max(p);
+        for j in 0..nj {
+            worst_range = worst_range.max(q[j] - 0.9).max(-0.6 - q[j]);
+            if r.wrenches[j].limit != 0.0 || !r.impulses.is_empty() && r.impulses[j].limit != 0.0 {
+                stops_seen[j] = true;
+            }
+        }
+        if let Some((qp, vp)) = &prev {
+            for j in 0..nj {
+                // A step moves a joint by dt times its velocity, up to the step's change of it.
+                let allowed = dt * (vp[j].abs() + v[j].abs()) + 1e-6 * dt;
+                worst_jump = worst_jump.max((q[j] - qp[j]).abs() - allowed);
+            }
+        }
+        prev = Some((q, v));
+        Ok(())
+    })
+    .unwrap();
+    assert!(
+        stops_seen[0] && stops_seen[1],
+        "both stops take load: {stops_seen:?}"
+    );
+    assert!(
+        worst_range <= 1e-12,
+        "a joint left its range by {worst_range:e} rad"
+    );
+    assert!(
+        worst_jump <= 0.0,
+        "a joint jumped by {worst_jump:e} rad more than its motion allows"
+    );
+    assert!(
+        rise <= 2.0 * dt * p_max,
+        "energy rose by {rise:e} J, bound 2·dt·max|q̇·g| = {:e} J",
+        2.0 * dt * p_max
+    );
+}
