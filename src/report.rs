@@ -122,6 +122,39 @@ pub struct JointError {
     pub free: bool,
 }
 
+fn max3(v: &[f64; 3]) -> f64 {
+    v.iter().copied().fold(0.0, f64::max)
+}
+
+impl JointError {
+    /// The joint's largest load over the run: of its actuation and of any force or torque
+    /// component.
+    pub fn load(&self) -> f64 {
+        self.actuation_scale
+            .max(max3(&self.force_scale))
+            .max(max3(&self.torque_scale))
+    }
+
+    /// An error relative to `scale`, or, where the quantity is zero throughout in the reference
+    /// (rounding noise in both), to a millionth of the joint's largest load.
+    pub fn relative(&self, error: f64, scale: f64) -> f64 {
+        let b = scale.max(1e-6 * self.load());
+        if b > 0.0 { error / b } else { error }
+    }
+
+    /// The actuation's error relative to its largest magnitude; for a free joint, whose
+    /// actuation (the applied effort less damping) may be near zero, relative to the joint's
+    /// largest load.
+    pub fn relative_actuation(&self) -> f64 {
+        let scale = if self.free {
+            self.load()
+        } else {
+            self.actuation_scale
+        };
+        self.relative(self.actuation, scale)
+    }
+}
+
 /// A whole run's report.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
@@ -668,28 +701,13 @@ impl RunReport {
                 .unwrap_or(10)
                 .max(10);
             for e in errs {
-                let max3 = |v: &[f64; 3]| v.iter().copied().fold(0.0, f64::max);
-                // A quantity that is zero throughout in the reference (rounding noise in both)
-                // is measured against a millionth of the joint's largest load instead.
-                let floor = 1e-6
-                    * e.actuation_scale
-                        .max(max3(&e.force_scale))
-                        .max(max3(&e.torque_scale));
-                let rel = |a: f64, b: f64| {
-                    let b = b.max(floor);
-                    if b > 0.0 { a / b } else { a }
-                };
-                let load = e
-                    .actuation_scale
-                    .max(max3(&e.force_scale))
-                    .max(max3(&e.torque_scale));
                 let _ = write!(
                     s,
                     "  {:<width$} actuation {:.2e}   force {:.2e}   torque {:.2e}",
                     e.name,
-                    rel(e.actuation, if e.free { load } else { e.actuation_scale }),
-                    rel(max3(&e.force), max3(&e.force_scale)),
-                    rel(max3(&e.torque), max3(&e.torque_scale)),
+                    e.relative_actuation(),
+                    e.relative(max3(&e.force), max3(&e.force_scale)),
+                    e.relative(max3(&e.torque), max3(&e.torque_scale)),
                 );
                 if let (Some(p), Some(v)) = (e.position, e.velocity) {
                     let _ = write!(s, "   position {p:.2e}   velocity {v:.2e}");

@@ -171,7 +171,8 @@ pub struct Row {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sizing: Option<Sizing>,
     /// With `check_reference`: the largest |simulated − reference| actuation error over the
-    /// run, relative to the largest |reference actuation| of that joint, worst joint.
+    /// run, relative to the largest |reference actuation| of that joint (for a free joint, to its
+    /// largest load: see [`crate::report::JointError::relative_actuation`]), worst joint.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_relative_error: Option<f64>,
 }
@@ -672,8 +673,8 @@ impl Sweep {
             Ok((report, _)) => {
                 let max_relative_error = report.max_error.as_ref().map(|errs| {
                     errs.iter()
-                        .filter(|e| e.actuation_scale > 0.0)
-                        .map(|e| e.actuation / e.actuation_scale)
+                        .filter(|e| e.load() > 0.0)
+                        .map(|e| e.relative_actuation())
                         .fold(0.0, f64::max)
                 });
                 let exceeded = !report.sizing.exceeded().is_empty();
