@@ -35,7 +35,11 @@
 //!   [`StepResult::impulses`], and the velocity jump it makes is left out of the step's
 //!   accelerations, so the wrenches of that step hold the smooth motion. The rest, divided
 //!   by dt, is the load the stop holds against the step's acceleration: the wrench's `limit`
-//!   part, kept out of `actuation`.
+//!   part, kept out of `actuation` (none where the dynamics pull the joint off the stop it
+//!   hits: then the whole impulse is the impact's). The impulses are taken at the pose of the
+//!   step's start, within O(dt) of the pose of contact. A stop that others and the couplings
+//!   already hold (a 2× follower's, reached with its leader's) is redundant: the leading
+//!   joint's stop takes the load.
 //!
 //! The state at t_n that the reactions are computed from ([`crate::wrench`]) is: rapier's link
 //! poses and joint coordinates at t_n; for a prescribed joint, the law's own (symbolic)
@@ -950,6 +954,9 @@ impl Stops {
                 s.couplings.push((kl, kf, m.multiplier));
             }
         }
+        // A joint's own stop before those of the joints that mimic it (see `enforce`).
+        s.stops
+            .sort_by_key(|st| (model.joints[st.joint].mimic.is_some(), st.joint));
         s
     }
 
@@ -1043,12 +1050,37 @@ impl Stops {
                     d[(a, c)] = rows.dot(a, self.responses[c].as_slice());
                 }
             }
+            // A stop that the couplings and the stops before it already hold (the 2× follower
+            // of a finger whose own stop is reached) adds no constraint: its load would be
+            // statically indeterminate, so it goes to the stop first in order (a leader's own
+            // before its followers', see `Stops::new`) and the redundant row is dropped.
+            let mut redundant = vec![false; self.active.len()];
+            let mut kept: Vec<usize> = (self.active.len()..nr).collect();
+            let mut order: Vec<usize> = (0..self.active.len()).collect();
+            order.sort_by_key(|&a| self.active[a].0);
+            for a in order {
+                kept.push(a);
+                let sub = nalgebra::DMatrix::from_fn(kept.len(), kept.len(), |x, y| {
+                    d[(kept[x], kept[y])]
+                });
+                let sv = sub.singular_values();
+                if sv.min() <= 1e-10 * sv.max() {
+                    kept.pop();
+                    redundant[a] = true;
+                }
+            }
+            for (a, r) in redundant.iter().enumerate() {
+                if *r {
+                    d.row_mut(a).fill(0.0);
+                    d.column_mut(a).fill(0.0);
+                }
+            }
             // Velocities: the outward-moving stops to rest, the others without an impulse
             // (their rows and columns zeroed), the couplings unchanged.
             let mut dv_d = d.clone();
             let mut b = nalgebra::DVector::<f64>::zeros(nr);
             for (a, &(i, _, out)) in self.active.iter().enumerate() {
-                if out {
+                if out && !redundant[a] {
                     b[a] = -self.v_star[self.stops[i].dof];
                 } else {
                     dv_d.row_mut(a).fill(0.0);
@@ -1065,13 +1097,31 @@ impl Stops {
                     b_impact[a] = -v0;
                 }
             }
-            lambda = solve_rows(dv_d.clone(), b)
+            lambda = solve_rows(dv_d.clone(), b.clone())
                 .ok_or("the joint stops' impulses could not be solved")?;
-            lambda_impact = solve_rows(dv_d, b_impact)
-                .ok_or("the joint stops' impulses could not be solved")?;
+            // Where the step's own acceleration pulls the joint off the stop it hits, the
+            // holding part would pull: the whole impulse is then the impact's.
+            for _ in 0..=self.active.len() {
+                lambda_impact = solve_rows(dv_d.clone(), b_impact.clone())
+                    .ok_or("the joint stops' impulses could not be solved")?;
+                let mut changed = false;
+                for (a, &(_, sign, out)) in self.active.iter().enumerate() {
+                    let hold = lambda[a] - lambda_impact[a];
+                    if out && hold * sign < 0.0 && b_impact[a] != b[a] {
+                        b_impact[a] = b[a];
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
             // Positions: every active stop back on its limit, the couplings unchanged.
             let mut p = nalgebra::DVector::<f64>::zeros(nr);
             for (a, &(i, sign, _)) in self.active.iter().enumerate() {
+                if redundant[a] {
+                    continue;
+                }
                 // The limit the stop was found past (a stop that joined because the corrected
                 // positions pass it lies inside its range at q*).
                 let st = &self.stops[i];
@@ -1085,7 +1135,9 @@ impl Stops {
             let mu = solve_rows(d, p).ok_or("the joint stops' positions could not be solved")?;
             // A stop whose impulse would pull lets go of the velocity (it stays on the limit).
             let pulling = (0..self.active.len())
-                .filter(|&a| self.active[a].2 && lambda[a] * self.active[a].1 < 0.0)
+                .filter(|&a| {
+                    self.active[a].2 && !redundant[a] && lambda[a] * self.active[a].1 < 0.0
+                })
                 .max_by(|&a, &c| {
                     (lambda[a] * self.active[a].1)
                         .abs()

@@ -265,7 +265,7 @@ impl Sizing {
         for j in self
             .joints
             .iter()
-            .filter(|j| j.peak_stop_load.value > 0.0 || j.stop_impulse > 0.0)
+            .filter(|j| j.peak_stop_load.value > 1e-12 || j.stop_impulse > 1e-12)
         {
             let _ = writeln!(
                 s,
@@ -281,7 +281,7 @@ impl Sizing {
         for j in self
             .joints
             .iter()
-            .filter(|j| j.peak_impact_force.value > 0.0 || j.peak_impact_moment.value > 0.0)
+            .filter(|j| j.peak_impact_force.value > 1e-12 || j.peak_impact_moment.value > 1e-12)
         {
             let _ = writeln!(
                 s,

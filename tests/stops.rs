@@ -81,8 +81,20 @@ fn a_pendulum_swings_into_its_stop_and_rests_on_it() {
                 // energy itself may stray by up to dt·max|q̇·m g l sin q| (checked below).
                 max_rise = max_rise.max(e - e0);
                 power_bound = power_bound.max((v * M * G * L * q.sin()).abs());
-                if r.wrenches[0].limit != 0.0 {
+                if !r.impulses.is_empty() {
                     impact = Some(r.time);
+                    // The impact stops the velocity the step started with: J·|q̇_n|, pushing
+                    // (towards larger q); the step's wrench keeps the smooth motion, the stop
+                    // holding the bob against gravity, m g l sin q_n.
+                    let j = M * L * L + I;
+                    let imp = r.impulses[0].limit;
+                    assert!(
+                        (imp - j * v.abs()).abs() < 1e-12 * j * v.abs(),
+                        "impulse {imp}"
+                    );
+                    let held = r.wrenches[0].limit;
+                    let want = M * G * L * q.sin();
+                    assert!((held - want).abs() < 1e-9, "holding {held}, want {want}");
                 }
             }
             Some(t_hit) => {
@@ -136,7 +148,12 @@ fn a_pendulum_swings_into_its_stop_and_rests_on_it() {
         worst_load < 1e-9,
         "stop load off m g l sin 0.3 by {worst_load:e} N*m"
     );
-    assert!((e_after - energy(LOWER, 0.0)).abs() < 1e-9 || e_after < e0);
+    // At rest on the stop the energy is the potential there.
+    assert!(
+        (e_after - energy(LOWER, 0.0)).abs() < 1e-9,
+        "energy after the impact {e_after}, at rest on the stop {}",
+        energy(LOWER, 0.0)
+    );
 
     // The sizing report carries the stop's load: at least the holding load, and its impulse.
     let report =
@@ -267,6 +284,14 @@ fn interacting_stops_keep_the_joints_in_range_and_take_energy_only() {
         p_max = p_max.max(p);
         for j in 0..nj {
             worst_range = worst_range.max(q[j] - 0.9).max(-0.6 - q[j]);
+            // A stop only pushes: down at the upper limit, up at the lower one.
+            let l = r.wrenches[j].limit;
+            assert!(
+                l == 0.0 || (l < 0.0) == (q[j] > 0.15),
+                "joint {j} at q = {} has a stop load {l} that pulls (t = {})",
+                q[j],
+                r.time
+            );
             if r.wrenches[j].limit != 0.0 || !r.impulses.is_empty() && r.impulses[j].limit != 0.0 {
                 stops_seen[j] = true;
             }
@@ -299,4 +324,57 @@ fn interacting_stops_keep_the_joints_in_range_and_take_energy_only() {
         "energy rose by {rise:e} J, bound 2·dt·max|q̇·g| = {:e} J",
         2.0 * dt * p_max
     );
+}
+
+/// A joint that hits its stop while the dynamics already pull it back: the pendulum thrown up
+/// from q0 = 2.5 rad at 3 rad/s reaches its upper stop at 3.0 rad while gravity (−m g l sin q
+/// about the axis) pulls it down. The impact stops it (impulse −J·q̇ at arrival), and since nothing then
+/// holds it against the stop, the step carries no holding load and the smooth acceleration of
+/// the dynamics, −m g l sin q_n / J; the joint leaves the stop at once.
+#[test]
+fn an_impact_while_the_dynamics_pull_away_holds_nothing() {
+    let model = model();
+    let dt = 1e-3;
+    let mut sc = scenario(&model, dt);
+    sc.duration = 0.3;
+    sc.drives[0] = Drive::Effort {
+        effort: TimeFunction::constant(0.0),
+        q0: 2.5,
+        v0: 3.0,
+    };
+    let mut sim = Simulation::new(Arc::new(model), sc).unwrap();
+    let j = M * L * L + I;
+    let mut impacts = 0;
+    sim.run(|r| {
+        let (q, v, a) = (
+            r.joints[0].position,
+            r.joints[0].velocity,
+            r.joints[0].acceleration,
+        );
+        assert!(r.wrenches[0].limit <= 0.0, "an upper stop pushes down");
+        if !r.impulses.is_empty() {
+            impacts += 1;
+            // The impact stops the velocity the joint has at the end of the step, where it
+            // meets the stop: q̇_n + dt·q̈ with the smooth q̈.
+            let arrival = v + dt * a;
+            let imp = r.impulses[0].limit;
+            assert!(
+                (imp + j * arrival).abs() < 1e-12 * j * arrival.abs(),
+                "impulse {imp}, J q̇ = {}",
+                j * arrival
+            );
+            assert_eq!(
+                r.wrenches[0].limit, 0.0,
+                "nothing holds the joint on its stop"
+            );
+            let smooth = -M * G * L * q.sin() / j;
+            assert!(
+                (a - smooth).abs() < 1e-9,
+                "acceleration {a}, dynamics {smooth}"
+            );
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(impacts, 1, "one impact");
 }
