@@ -6,6 +6,59 @@ use rapier3d_f64::math::DVector;
 use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::prelude::*;
 
+/// A world without gravity, stepping `dt` with one substep, holding a kinematic joint from the
+/// ground to `base` and a free joint from `base` to `tip` (built by the caller), with no joint
+/// damping. It is stepped once at rest (to settle the root and the dof layout), the kinematic
+/// joint is given the acceleration `acc`, and it is stepped again. Returns the world, the
+/// multibody of the tip, and the dofs of the kinematic and the free joint.
+fn one_accelerated_step(
+    dt: f64,
+    bodies: [RigidBodyBuilder; 2],
+    joints: [GenericJoint; 2],
+    acc: f64,
+) -> (PhysicsWorld, MultibodyIndex, usize, usize) {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = dt;
+    world.integration_parameters.num_solver_iterations = 1;
+    let ground = world.insert_body(RigidBodyBuilder::fixed());
+    let [b0, b1] = bodies;
+    let (base, tip) = (world.insert_body(b0), world.insert_body(b1));
+    let [j0, j1] = joints;
+    world
+        .multibody_joints
+        .insert_kinematic(ground, base, j0, true)
+        .unwrap();
+    world.multibody_joints.insert(base, tip, j1, true).unwrap();
+    let link = *world.multibody_joints.rigid_body_link(tip).unwrap();
+    world
+        .multibody_joints
+        .get_multibody_mut(link.multibody)
+        .unwrap()
+        .damping_mut()
+        .fill(0.0);
+    world.step();
+    let base_link = world.multibody_joints.rigid_body_link(base).unwrap().id;
+    let (kin_dof, free_dof) = {
+        let mb = world
+            .multibody_joints
+            .get_multibody(link.multibody)
+            .unwrap();
+        (
+            mb.link(base_link).unwrap().assembly_id(),
+            mb.link(link.id).unwrap().assembly_id(),
+        )
+    };
+    let mb = world
+        .multibody_joints
+        .get_multibody_mut(link.multibody)
+        .unwrap();
+    assert_eq!(mb.generalized_velocity()[free_dof], 0.0, "at rest");
+    mb.kinematic_accelerations_mut()[kin_dof] = acc;
+    world.step();
+    (world, link.multibody, kin_dof, free_dof)
+}
+
 /// kinetostat patch: a kinematic joint's acceleration reaches the free dofs beyond it.
 ///
 /// A cart on a kinematic prismatic joint along +X carries a pendulum on a free revolute joint
@@ -18,60 +71,27 @@ use rapier3d_f64::prelude::*;
 #[test]
 fn kinematic_joint_acceleration_reaches_free_dofs() {
     let (m, l, i, a, dt) = (2.0, 0.5, 0.01, 3.0, 1.0e-3);
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::ZERO;
-    world.integration_parameters.dt = dt;
-    world.integration_parameters.num_solver_iterations = 1;
-    let ground = world.insert_body(RigidBodyBuilder::fixed());
-    let cart = world.insert_body(RigidBodyBuilder::dynamic().additional_mass(5.0));
-    let bob = world.insert_body(RigidBodyBuilder::dynamic().additional_mass_properties(
-        MassProperties::new(Vector::new(0.0, 0.0, -l), m, Vector::new(i, i, i)),
-    ));
-    let slide = PrismaticJointBuilder::new(Vector::X).build();
-    let hinge = RevoluteJointBuilder::new(Vector::Y).build();
-    world
+    let (world, mb, _, hinge_dof) = one_accelerated_step(
+        dt,
+        [
+            RigidBodyBuilder::dynamic().additional_mass(5.0),
+            RigidBodyBuilder::dynamic().additional_mass_properties(MassProperties::new(
+                Vector::new(0.0, 0.0, -l),
+                m,
+                Vector::new(i, i, i),
+            )),
+        ],
+        [
+            PrismaticJointBuilder::new(Vector::X).build().into(),
+            RevoluteJointBuilder::new(Vector::Y).build().into(),
+        ],
+        a,
+    );
+    let omega = world
         .multibody_joints
-        .insert_kinematic(ground, cart, slide, true)
-        .unwrap();
-    world
-        .multibody_joints
-        .insert(cart, bob, hinge, true)
-        .unwrap();
-    let link = *world.multibody_joints.rigid_body_link(bob).unwrap();
-    {
-        let mb = world
-            .multibody_joints
-            .get_multibody_mut(link.multibody)
-            .unwrap();
-        mb.damping_mut().fill(0.0);
-    }
-    // One step to settle the root and the dof layout, with everything at rest.
-    world.step();
-    let (cart_dof, hinge_dof) = {
-        let mb = world
-            .multibody_joints
-            .get_multibody(link.multibody)
-            .unwrap();
-        let cart_link = world.multibody_joints.rigid_body_link(cart).unwrap().id;
-        (
-            mb.link(cart_link).unwrap().assembly_id(),
-            mb.link(link.id).unwrap().assembly_id(),
-        )
-    };
-    {
-        let mb = world
-            .multibody_joints
-            .get_multibody_mut(link.multibody)
-            .unwrap();
-        assert_eq!(mb.generalized_velocity()[hinge_dof], 0.0);
-        mb.kinematic_accelerations_mut()[cart_dof] = a;
-    }
-    world.step();
-    let mb = world
-        .multibody_joints
-        .get_multibody(link.multibody)
-        .unwrap();
-    let omega = mb.generalized_velocity()[hinge_dof];
+        .get_multibody(mb)
+        .unwrap()
+        .generalized_velocity()[hinge_dof];
     let expected = dt * m * l * a / (m * l * l + i);
     assert!(
         (omega - expected).abs() <= 1.0e-12 * expected.abs(),
@@ -79,69 +99,36 @@ fn kinematic_joint_acceleration_reaches_free_dofs() {
     );
 }
 
-/// The same, for a kinematic revolute joint about a tilted axis, deeper in the chain's
-/// geometry: a kinematic arm turning about a = (1, 1, 1)/√3 through the origin carries, at r
-/// along u ⟂ a, a free hinge about the same axis, with a bob (mass `m`, own isotropic inertia
-/// `i`) at `l` further out along u. From rest, with the arm's angular acceleration α, Lagrange's
-/// equation of the hinge angle φ at φ = 0 is (m l² + i) φ̈ = −(m l r + m l² + i) α, so after one
-/// step φ̇ = −dt·α·(m l r + m l² + i)/(m l² + i). The test also checks
-/// `solve_augmented_mass`: with no damping the hinge's response to a unit generalized impulse
-/// is 1/(m l² + i).
+/// The same, for a kinematic revolute joint about a tilted axis: a kinematic arm turning about
+/// a = (1, 1, 1)/√3 through the origin carries, at r along u ⟂ a, a free hinge about the same
+/// axis, with a bob (mass `m`, own isotropic inertia `i`) at `l` further out along u. From rest,
+/// with the arm's angular acceleration α, Lagrange's equation of the hinge angle φ at φ = 0 is
+/// (m l² + i) φ̈ = −(m l r + m l² + i) α, so after one step φ̇ = −dt·α·(m l r + m l² + i)/(m l² +
+/// i). The test also checks `solve_augmented_mass`: with no damping the hinge's response to a
+/// unit generalized impulse is 1/(m l² + i), and the kinematic dof takes none.
 #[test]
 fn a_kinematic_revolute_joint_on_a_tilted_axis_drives_the_free_hinge_it_carries() {
     let (m, l, r, i, alpha, dt) = (1.5, 0.4, 0.7, 0.02, 2.0, 1.0e-3);
     let a = Vector::new(1.0, 1.0, 1.0).normalize();
     let u = Vector::new(1.0, -1.0, 0.0).normalize();
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::ZERO;
-    world.integration_parameters.dt = dt;
-    world.integration_parameters.num_solver_iterations = 1;
-    let ground = world.insert_body(RigidBodyBuilder::fixed());
-    let arm = world.insert_body(RigidBodyBuilder::dynamic().additional_mass(3.0));
-    let bob = world.insert_body(
-        RigidBodyBuilder::dynamic()
-            .translation(u * r)
-            .additional_mass_properties(MassProperties::new(u * l, m, Vector::new(i, i, i))),
+    let (world, mb, arm_dof, hinge_dof) = one_accelerated_step(
+        dt,
+        [
+            RigidBodyBuilder::dynamic().additional_mass(3.0),
+            RigidBodyBuilder::dynamic()
+                .translation(u * r)
+                .additional_mass_properties(MassProperties::new(u * l, m, Vector::new(i, i, i))),
+        ],
+        [
+            RevoluteJointBuilder::new(a).build().into(),
+            RevoluteJointBuilder::new(a)
+                .local_anchor1(u * r)
+                .build()
+                .into(),
+        ],
+        alpha,
     );
-    let turn = RevoluteJointBuilder::new(a).build();
-    let hinge = RevoluteJointBuilder::new(a).local_anchor1(u * r).build();
-    world
-        .multibody_joints
-        .insert_kinematic(ground, arm, turn, true)
-        .unwrap();
-    world
-        .multibody_joints
-        .insert(arm, bob, hinge, true)
-        .unwrap();
-    let link = *world.multibody_joints.rigid_body_link(bob).unwrap();
-    world
-        .multibody_joints
-        .get_multibody_mut(link.multibody)
-        .unwrap()
-        .damping_mut()
-        .fill(0.0);
-    world.step();
-    let (arm_dof, hinge_dof) = {
-        let mb = world
-            .multibody_joints
-            .get_multibody(link.multibody)
-            .unwrap();
-        let arm_link = world.multibody_joints.rigid_body_link(arm).unwrap().id;
-        (
-            mb.link(arm_link).unwrap().assembly_id(),
-            mb.link(link.id).unwrap().assembly_id(),
-        )
-    };
-    world
-        .multibody_joints
-        .get_multibody_mut(link.multibody)
-        .unwrap()
-        .kinematic_accelerations_mut()[arm_dof] = alpha;
-    world.step();
-    let mb = world
-        .multibody_joints
-        .get_multibody(link.multibody)
-        .unwrap();
+    let mb = world.multibody_joints.get_multibody(mb).unwrap();
     let omega = mb.generalized_velocity()[hinge_dof];
     let j = m * l * l + i;
     let expected = -dt * alpha * (m * l * r + j) / j;
