@@ -10,6 +10,7 @@
 //! | `/joint_states` | protobuf | `jointstates.JointStates` | per joint: name, position, velocity, acceleration, effort |
 //! | `/wrench/<joint>` | protobuf | `wrench.Wrench` | the reaction wrench, joint and world axes, actuation, joint-stop (`limit`) and constraint parts |
 //! | `/analytic/<joint>`, `/error/<joint>` | protobuf | `wrench.Wrench` | the reference wrench (the seed's closed form, else recursive Newton–Euler on the reference motion) and simulated − reference |
+//! | `/impulse/<joint>` | protobuf | `wrench.Wrench` | runs with joint stops, at each instant a free joint hits one (always logged, whatever the rate): the impulse the joint passed, N·s and N·m·s, the stop's own as `limit` |
 //! | `/analytic/joint_states`, `/error/joint_states` | protobuf | `jointstates.JointStates` | runs with free joints: the reference motion (forward dynamics by RK4) and simulated − reference, per joint (`effort` = actuation) |
 //! | `/analytic/lagrange`, `/error/lagrange` | protobuf | `efforts.Efforts` | the paper's M12 and F23 by Lagrange (`m12`, `f23`), and the difference |
 //! | `/robot_description` | protobuf | `robotdescription.RobotDescription` | the URDF text (`data`), once |
@@ -274,6 +275,8 @@ struct Channels {
     lagrange: Option<(u16, u16)>,
     /// `/analytic/joint_states`, `/error/joint_states`.
     motion: Option<(u16, u16)>,
+    /// `/impulse/<joint>`, where the run has joint stops.
+    impulse: Vec<u16>,
 }
 
 /// The file and the message builders; lives on the writer thread once the file is set up.
@@ -392,6 +395,23 @@ impl LogWriter {
                 )?);
             }
         }
+        // Joint stops: a free joint with a <limit>.
+        let has_stops = model
+            .joints
+            .iter()
+            .zip(&setup.scenario.drives)
+            .any(|(j, d)| j.limit.is_some() && matches!(d, crate::scenario::Drive::Effort { .. }));
+        let mut impulse = Vec::new();
+        if has_stops {
+            for j in &model.joints {
+                impulse.push(add_channel(
+                    &mut writer,
+                    wrench_sid,
+                    &format!("/impulse/{}", j.name),
+                    "protobuf",
+                )?);
+            }
+        }
         let motion_channels = if setup.analytic && setup.motion {
             Some((
                 add_channel(&mut writer, js_sid, "/analytic/joint_states", "protobuf")?,
@@ -419,6 +439,7 @@ impl LogWriter {
                 error,
                 lagrange: lagrange_channels,
                 motion: motion_channels,
+                impulse,
             },
             sequence: 0,
             buf: Vec::with_capacity(4096),
@@ -695,6 +716,14 @@ impl LogWriter {
         }
         self.joints_msg = joints_msg;
         written?;
+        // /impulse/<joint>, at an impact
+        if !r.impulses.is_empty() {
+            for k in 0..self.channels.impulse.len().min(r.impulses.len()) {
+                let (kind, axis) = (self.joints[k].0, self.joints[k].1);
+                let ch = self.channels.impulse[k];
+                self.write_proto(ch, t, &Wrench::new(&r.impulses[k], kind, &axis))?;
+            }
+        }
         // /wrench/<joint>, /analytic/<joint>, /error/<joint>
         for k in 0..r.wrenches.len() {
             let (kind, axis) = (self.joints[k].0, self.joints[k].1);
@@ -876,7 +905,8 @@ impl RunLog {
         lagrange: Option<(f64, f64)>,
         last: bool,
     ) -> Result<()> {
-        if !self.logs_step(r.step) && !last {
+        // An instant with an impact at a joint stop is always logged.
+        if !self.logs_step(r.step) && !last && r.impulses.is_empty() {
             return Ok(());
         }
         if self.failed.load(std::sync::atomic::Ordering::Acquire) {
@@ -893,6 +923,7 @@ impl RunLog {
         it.r.wrenches.clone_from(&r.wrenches);
         it.r.link_poses.clone_from(&r.link_poses);
         it.r.loads.clone_from(&r.loads);
+        it.r.impulses.clone_from(&r.impulses);
         it.has_reference = reference.is_some();
         it.reference.clear();
         it.reference.extend_from_slice(reference.unwrap_or(&[]));

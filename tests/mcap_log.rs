@@ -1754,3 +1754,79 @@ fn the_reference_motion_and_its_deviation_are_logged() {
     }
     cleanup(&[&path]);
 }
+
+/// A run with a joint stop logs each impact at its own instant, whatever the rate: a pendulum
+/// (m = 1 kg, centre of mass 0.5 m out, own inertia 0.01 kg m², so J = 0.26 kg m²) let go at
+/// 1.5 rad falls onto its stop at 0.3 rad, logged at 100 Hz with dt = 1e-3 s. `/impulse/pivot`
+/// has one message, at the impact's step, whose stop impulse is J·θ̇ at arrival, θ̇ =
+/// sqrt(2 m g l (cos 0.3 − cos 1.5) / J) by energy (first order in dt: within 1% at 1 ms), and
+/// equal to the in-memory run's; that instant's `/joint_states` is logged too.
+#[test]
+fn impacts_at_joint_stops_are_logged_at_their_instant() {
+    let urdf = r#"<?xml version="1.0"?>
+<robot name="stop_pendulum">
+  <link name="world"/>
+  <joint name="pivot" type="revolute">
+    <parent link="world"/><child link="bob"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+    <limit lower="0.3" upper="3.0" effort="10" velocity="20"/>
+  </joint>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+  </link>
+</robot>"#;
+    let model = Model::from_urdf_str(urdf, "stop_pendulum.urdf").unwrap();
+    let mut sc = Scenario::hold_still(&model, 1e-3, 1.0);
+    sc.drives[0] = kinetostat::scenario::Drive::Effort {
+        effort: kinetostat::motion::TimeFunction::constant(0.0),
+        q0: 1.5,
+        v0: 0.0,
+    };
+    let mut sim = kinetostat::sim::Simulation::new(Arc::new(model.clone()), sc.clone()).unwrap();
+    let mut impacts = Vec::new();
+    sim.run(|r| {
+        if !r.impulses.is_empty() {
+            impacts.push((ns(r.time), r.impulses[0].limit));
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(impacts.len(), 1, "one impact in memory");
+    let path = tmp_path("impacts");
+    run_logged(&model, &sc, &path, Some(100.0), None).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let s = summary(&bytes);
+    let desc = descriptors(&s);
+    let msgs = messages(&bytes);
+    let topics = by_topic(&msgs);
+    let imp = &topics["/impulse/pivot"];
+    assert_eq!(imp.len(), 1, "one impact logged");
+    let m = imp[0];
+    assert_eq!(m.log_time, impacts[0].0, "at the impact's instant");
+    assert_ne!(
+        m.log_time % 10_000_000,
+        0,
+        "an instant the 100 Hz rate would not log"
+    );
+    let d = &desc[&m.channel.schema.as_ref().unwrap().id];
+    let got = f64_of(
+        &decode_pb(d, &m.data, "/impulse/pivot"),
+        "limit",
+        "/impulse/pivot",
+    );
+    assert_eq!(got, impacts[0].1, "the in-memory impulse");
+    let j = 0.26;
+    let want = j * (2.0 * 9.81 * 0.5 * (0.3f64.cos() - 1.5f64.cos()) / j).sqrt();
+    assert!(
+        (got - want).abs() < 0.01 * want,
+        "impulse {got} N*m*s, closed form {want}"
+    );
+    assert!(
+        topics["/joint_states"]
+            .iter()
+            .any(|x| x.log_time == m.log_time),
+        "the impact's instant is logged whole"
+    );
+    cleanup(&[&path]);
+}
