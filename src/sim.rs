@@ -25,9 +25,9 @@
 //!   The step is semi-implicit Euler, first order in dt (the prescribed joints' velocities in
 //!   the Coriolis terms are the step's secant velocities, within O(dt) of the law's).
 //! * **Joint stops.** A free joint with a `<limit>` stops there. After rapier's step, a joint
-//!   that the new velocity would take past a limit gets, through a generalized impulse along
-//!   its dof, the velocity that lands it exactly on the limit (and zero once it rests there),
-//!   the DoF couplings keeping theirs (`Stops::enforce`). The stop is inelastic: the impulse
+//!   that the step took past a limit is set back on it and, if it still moves outwards, to
+//!   rest, through a generalized impulse along its dof, the DoF couplings keeping their
+//!   velocities and positions (`Stops::enforce`). The stop is inelastic: the impulse
 //!   only ever takes kinetic energy away (it projects the velocity onto the allowed set in the
 //!   metric of the mass matrix), and it only pushes, so a joint leaves its stop as soon as the
 //!   dynamics pull it away. The impulse splits in two. The part that stops the velocity the
@@ -286,23 +286,18 @@ impl Simulation {
             // A <mimic> joint whose leader moves freely is held to q = m·q_leader + o by a
             // holonomic coupling of the two generalized coordinates (rapier's velocity-level
             // equality constraint), along the axes `coordinate` reads.
-            for (j, joint) in model.joints.iter().enumerate() {
-                let Some(m) = joint.mimic else { continue };
-                let leader = &model.joints[m.leader];
-                if let (Drive::Effort { .. }, Drive::Effort { .. }) =
-                    (&scenario.drives[m.leader], &scenario.drives[j])
-                {
-                    mb.add_dof_coupling(MultibodyDofCoupling {
-                        link1: mb_link[leader.child],
-                        dof1: 0,
-                        axis1: coordinate_axis(leader.kind),
-                        link2: mb_link[joint.child],
-                        dof2: 0,
-                        axis2: coordinate_axis(joint.kind),
-                        coeff: m.multiplier,
-                        offset: m.offset,
-                    });
-                }
+            for (j, m) in free_mimics(&model, &scenario) {
+                let (leader, joint) = (&model.joints[m.leader], &model.joints[j]);
+                mb.add_dof_coupling(MultibodyDofCoupling {
+                    link1: mb_link[leader.child],
+                    dof1: 0,
+                    axis1: coordinate_axis(leader.kind),
+                    link2: mb_link[joint.child],
+                    dof2: 0,
+                    axis2: coordinate_axis(joint.kind),
+                    coeff: m.multiplier,
+                    offset: m.offset,
+                });
             }
             // rapier's own default damping (0.1 on angular dofs) is replaced by the URDF's.
             let damping = mb.damping_mut();
@@ -839,6 +834,23 @@ fn coordinate(joint: &MultibodyJoint, kind: JointKind) -> f64 {
     }
 }
 
+/// The `<mimic>` joints that rapier's DoF couplings hold to their leaders: both free (a
+/// follower of a prescribed leader is prescribed along the leader's law instead). Yields the
+/// follower's index and its mimic.
+fn free_mimics<'a>(
+    model: &'a Model,
+    scenario: &'a Scenario,
+) -> impl Iterator<Item = (usize, crate::model::Mimic)> + 'a {
+    model.joints.iter().enumerate().filter_map(|(j, joint)| {
+        let m = joint.mimic?;
+        matches!(
+            (&scenario.drives[m.leader], &scenario.drives[j]),
+            (Drive::Effort { .. }, Drive::Effort { .. })
+        )
+        .then_some((j, m))
+    })
+}
+
 /// One free joint's stop: the `<limit>` of an effort-driven or passive joint.
 #[derive(Clone, Copy, Debug)]
 struct Stop {
@@ -943,14 +955,9 @@ impl Stops {
                     upper: l.upper,
                 });
             }
-            if let Some(m) = joint.mimic
-                && let (Drive::Effort { .. }, Drive::Effort { .. }, Some(kl), Some(kf)) = (
-                    &scenario.drives[m.leader],
-                    &scenario.drives[j],
-                    dof[m.leader],
-                    dof[j],
-                )
-            {
+        }
+        for (j, m) in free_mimics(model, scenario) {
+            if let (Some(kl), Some(kf)) = (dof[m.leader], dof[j]) {
                 s.couplings.push((kl, kf, m.multiplier));
             }
         }

@@ -1763,20 +1763,8 @@ fn the_reference_motion_and_its_deviation_are_logged() {
 /// equal to the in-memory run's; that instant's `/joint_states` is logged too.
 #[test]
 fn impacts_at_joint_stops_are_logged_at_their_instant() {
-    let urdf = r#"<?xml version="1.0"?>
-<robot name="stop_pendulum">
-  <link name="world"/>
-  <joint name="pivot" type="revolute">
-    <parent link="world"/><child link="bob"/>
-    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
-    <limit lower="0.3" upper="3.0" effort="10" velocity="20"/>
-  </joint>
-  <link name="bob">
-    <inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-  </link>
-</robot>"#;
-    let model = Model::from_urdf_str(urdf, "stop_pendulum.urdf").unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/stop_pendulum.urdf");
+    let model = Model::from_urdf_file(&path).unwrap();
     let mut sc = Scenario::hold_still(&model, 1e-3, 1.0);
     sc.drives[0] = kinetostat::scenario::Drive::Effort {
         effort: kinetostat::motion::TimeFunction::constant(0.0),

@@ -22,23 +22,11 @@ const G: f64 = 9.81;
 const LOWER: f64 = 0.3;
 const Q0: f64 = 1.5;
 
+/// tests/data/stop_pendulum.urdf, whose numbers are the constants above.
 fn model() -> Model {
-    let urdf = format!(
-        r#"<?xml version="1.0"?>
-<robot name="stop_pendulum">
-  <link name="world"/>
-  <joint name="pivot" type="revolute">
-    <parent link="world"/><child link="bob"/>
-    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
-    <limit lower="{LOWER}" upper="3.0" effort="10" velocity="20"/>
-  </joint>
-  <link name="bob">
-    <inertial><origin xyz="0 0 -{L}"/><mass value="{M}"/>
-      <inertia ixx="{I}" ixy="0" ixz="0" iyy="{I}" iyz="0" izz="{I}"/></inertial>
-  </link>
-</robot>"#
-    );
-    Model::from_urdf_str(&urdf, "stop_pendulum.urdf").unwrap()
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/stop_pendulum.urdf");
+    Model::from_urdf_file(&path).unwrap()
 }
 
 fn scenario(model: &Model, dt: f64) -> Scenario {
