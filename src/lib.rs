@@ -11,6 +11,7 @@ pub mod analytic;
 mod compiled;
 pub mod error;
 pub mod forward;
+pub mod inertia;
 pub mod inspect;
 pub mod log;
 pub mod model;
@@ -26,7 +27,7 @@ pub mod sim;
 pub mod sizing;
 pub mod sweep;
 pub mod table;
-mod urdf_check;
+mod urdf_read;
 pub mod wrench;
 
 pub use error::{Error, Result};

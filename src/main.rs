@@ -1,7 +1,7 @@
 //! The `kinetostat` command: a thin layer over the library.
 
 use clap::{Parser, Subcommand};
-use kinetostat::model::{LoadOptions, Model};
+use kinetostat::model::{InertiaPolicy, LoadOptions, Model, WarningKind};
 use kinetostat::scenario_file::{LogSpec, ScenarioFile, hold_still_scenario};
 use kinetostat::{Error, report, seed};
 use std::path::PathBuf;
@@ -65,10 +65,8 @@ enum Command {
         /// A folder to look for package:// meshes in (repeatable).
         #[arg(long, value_name = "DIR")]
         package_path: Vec<PathBuf>,
-        /// Load inertia tensors that violate the triangle inequality as given (with a warning)
-        /// instead of refusing the file.
-        #[arg(long)]
-        allow_nonphysical_inertia: bool,
+        #[command(flatten)]
+        load: LoadFlags,
         /// Exit with a failure status if any joint exceeds its URDF <limit effort> or
         /// <limit velocity> (the sizing report says which and by how much).
         #[arg(long)]
@@ -102,12 +100,113 @@ enum Command {
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
+        #[command(flatten)]
+        load: LoadFlags,
     },
     /// Summarise a run file: channels, schemas, message counts, time range, scenario metadata.
     Inspect {
         /// An MCAP file written by `simulate`.
         file: PathBuf,
     },
+}
+
+/// How a robot's URDF is loaded, and how its warnings are shown.
+#[derive(clap::Args)]
+struct LoadFlags {
+    /// Refuse a moving link whose inertia no rigid body can have (a negative principal moment,
+    /// one above the sum of the other two, or a tensor without mass). By default such a tensor
+    /// is loaded as given, with a warning; links that never move are never refused.
+    #[arg(long, conflicts_with = "repair_inertia")]
+    strict_inertia: bool,
+    /// Replace every inertia tensor no rigid body can have by the nearest physical one
+    /// (Frobenius norm); the warning gives the change.
+    #[arg(long)]
+    repair_inertia: bool,
+    /// Before --strict-inertia, this loaded such tensors as given; that is now the default.
+    #[arg(long, hide = true)]
+    allow_nonphysical_inertia: bool,
+    /// Print one line counting the robot's load warnings instead of the warnings.
+    #[arg(long, conflicts_with = "all_warnings")]
+    quiet_warnings: bool,
+    /// Print every load warning (by default, at most 10 and a count of the rest).
+    #[arg(long)]
+    all_warnings: bool,
+}
+
+impl LoadFlags {
+    fn policy(&self) -> Option<InertiaPolicy> {
+        if self.strict_inertia {
+            Some(InertiaPolicy::Strict)
+        } else if self.repair_inertia {
+            Some(InertiaPolicy::Repair)
+        } else if self.allow_nonphysical_inertia {
+            Some(InertiaPolicy::Warn)
+        } else {
+            None
+        }
+    }
+
+    /// Prints the model's load warnings as these flags ask.
+    fn print(&self, model: &Model) {
+        const SHOWN: usize = 10;
+        let w = &model.warnings;
+        if w.is_empty() {
+            return;
+        }
+        let kinds = || {
+            let mut counts: Vec<(&str, usize)> = Vec::new();
+            for x in w {
+                let k = warning_kind(x.kind);
+                match counts.iter_mut().find(|(n, _)| *n == k) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((k, 1)),
+                }
+            }
+            counts
+                .iter()
+                .map(|(k, n)| format!("{n} {k}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        if self.quiet_warnings {
+            eprintln!(
+                "kinetostat: {}: {} load warning{} ({}); run without --quiet-warnings to see them",
+                model.source,
+                w.len(),
+                if w.len() == 1 { "" } else { "s" },
+                kinds()
+            );
+            return;
+        }
+        let shown = if self.all_warnings {
+            w.len()
+        } else {
+            SHOWN.min(w.len())
+        };
+        for x in &w[..shown] {
+            eprintln!("kinetostat: warning: {x}");
+        }
+        if shown < w.len() {
+            eprintln!(
+                "kinetostat: … and {} more load warnings ({} in all: {}); --all-warnings prints every one, --quiet-warnings only a count",
+                w.len() - shown,
+                w.len(),
+                kinds()
+            );
+        }
+    }
+}
+
+fn warning_kind(k: WarningKind) -> &'static str {
+    match k {
+        WarningKind::ImmobileInertia => "about links that never move",
+        WarningKind::NonphysicalInertia => "impossible inertia loaded as given",
+        WarningKind::RepairedInertia => "inertia repaired",
+        WarningKind::MasslessInertia => "massless link with an inertia",
+        WarningKind::IgnoredMimic => "mimic ignored",
+        WarningKind::EmptyTexture => "empty texture ignored",
+        WarningKind::SkippedElement => "elements skipped",
+    }
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -119,7 +218,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             duration,
             at,
             json,
-            allow_nonphysical_inertia,
+            load,
             out,
             log_hz,
             no_log,
@@ -133,14 +232,14 @@ fn run(cli: Cli) -> Result<(), Error> {
                 match (&robot, &scenario_path) {
                     (Some(path), _) => {
                         let options = LoadOptions {
-                            physical_inertia: !allow_nonphysical_inertia,
+                            inertia: load.policy().unwrap_or_default(),
                         };
                         let model = Model::from_urdf_file_with(path, &options)?;
                         let scenario = hold_still_scenario(&model, 1e-3, 0.01);
                         (model, scenario, Vec::new(), LogSpec::default(), Vec::new())
                     }
                     (None, Some(path)) => {
-                        let f = ScenarioFile::read(path)?;
+                        let f = ScenarioFile::read_with(path, load.policy())?;
                         (f.model, f.scenario, f.report_times, f.log, f.package_paths)
                     }
                     (None, None) => {
@@ -148,9 +247,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                         (f.model, f.scenario, f.report_times, f.log, f.package_paths)
                     }
                 };
-            for w in &model.warnings {
-                eprintln!("kinetostat: warning: {w}");
-            }
+            load.print(&model);
             if let Some(dt) = dt {
                 scenario.dt = dt;
             }
@@ -256,8 +353,10 @@ fn run(cli: Cli) -> Result<(), Error> {
             jobs,
             check_limits,
             quiet,
+            load,
         } => {
-            let sweep = kinetostat::sweep::SweepFile::read(&file)?;
+            let sweep = kinetostat::sweep::SweepFile::read_with(&file, load.policy())?;
+            load.print(&sweep.sweep.model);
             let out = out.or_else(|| sweep.out.clone()).unwrap_or_else(|| {
                 PathBuf::from(format!(
                     "{}.csv",
@@ -400,11 +499,6 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("kinetostat: error: {e}");
-            if e.to_string().contains("triangle inequality") {
-                eprintln!(
-                    "kinetostat: hint: --allow-nonphysical-inertia loads such tensors as given"
-                );
-            }
             ExitCode::FAILURE
         }
     }

@@ -10,6 +10,7 @@
 //! axis is expressed in that frame.
 
 use crate::error::{Error, Result};
+use crate::inertia::Defect;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -168,20 +169,69 @@ impl Joint {
     }
 }
 
-/// How strictly a URDF is checked while loading.
-#[derive(Clone, Copy, Debug)]
-pub struct LoadOptions {
-    /// Refuse inertia tensors whose principal moments violate the triangle inequality (no rigid
-    /// body has them). With `false` they are loaded as given and listed in
-    /// [`Model::warnings`]; some published URDFs (the Allegro hand's) have such tensors.
-    /// A tensor that is not positive semi-definite is refused either way.
-    pub physical_inertia: bool,
+/// What the loader does with a moving link whose inertia no rigid body can have (a negative
+/// principal moment, a principal moment above the sum of the other two, or a rotational
+/// inertia without mass). Links that never move (the root and everything welded to it) are
+/// never refused: their tensors cannot change any joint's wrench.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaPolicy {
+    /// Load the tensor as given, as Pinocchio and urdfdom do, with a warning naming the link
+    /// and the defect (a massless link's tensor is dropped: it is loaded massless).
+    #[default]
+    Warn,
+    /// Refuse the file, naming every such link (`--strict-inertia`).
+    Strict,
+    /// Replace the tensor by the nearest physical one ([`crate::inertia::nearest_physical`]),
+    /// with a warning giving the change (`--repair-inertia`).
+    Repair,
 }
 
-impl Default for LoadOptions {
-    fn default() -> Self {
-        LoadOptions {
-            physical_inertia: true,
+/// How a URDF is checked while loading.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoadOptions {
+    pub inertia: InertiaPolicy,
+}
+
+/// What a loader warning is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    /// Links that never move have inertia tensors no rigid body has (harmless).
+    ImmobileInertia,
+    /// A moving link's tensor no rigid body has, loaded as given.
+    NonphysicalInertia,
+    /// A moving link's tensor no rigid body has, replaced by the nearest physical one.
+    RepairedInertia,
+    /// A link with zero mass and a non-zero inertia tensor, loaded massless.
+    MasslessInertia,
+    /// A `<mimic>` that cannot couple anything (on a fixed joint, or naming one), ignored.
+    IgnoredMimic,
+    /// A `<texture>` without a filename, ignored.
+    EmptyTexture,
+    /// Elements that are not URDF's (or not used), skipped.
+    SkippedElement,
+}
+
+/// Something the loader accepted but a user should know: which file, which element, the line
+/// where the element is, and what was done.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Warning {
+    pub kind: WarningKind,
+    /// The file (or the label of embedded text).
+    pub source: String,
+    /// The element, e.g. `link "base"`.
+    pub element: String,
+    /// The element's line in the file, where one is known.
+    pub line: Option<u64>,
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{l}: {}: {}", self.source, self.element, self.message),
+            None => write!(f, "{}: {}: {}", self.source, self.element, self.message),
         }
     }
 }
@@ -199,9 +249,9 @@ pub struct Model {
     pub joints: Vec<Joint>,
     /// The URDF text the model was built from.
     pub urdf: String,
-    /// What the loader accepted but a user should know (e.g. a non-physical inertia allowed by
-    /// [`LoadOptions::physical_inertia`] = false).
-    pub warnings: Vec<String>,
+    /// What the loader accepted but a user should know, in the file's order of concern: the
+    /// structural pass's (skipped elements, empty textures), then links', then joints'.
+    pub warnings: Vec<Warning>,
 }
 
 fn vec3(v: &urdf_rs::Vec3) -> Vector3<f64> {
@@ -221,12 +271,12 @@ fn all_finite(v: &[f64]) -> bool {
 }
 
 impl Model {
-    /// Reads and builds a model from a URDF file, with the default (strict) checks.
+    /// Reads and builds a model from a URDF file, with the default options.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Model> {
         Model::from_urdf_file_with(path, &LoadOptions::default())
     }
 
-    /// Builds a model from URDF text with the default (strict) checks; `source_name` labels it
+    /// Builds a model from URDF text with the default options; `source_name` labels it
     /// in error messages.
     pub fn from_urdf_str(text: &str, source_name: &str) -> Result<Model> {
         Model::from_urdf_str_with(text, source_name, &LoadOptions::default())
@@ -248,26 +298,13 @@ impl Model {
         source_name: &str,
         options: &LoadOptions,
     ) -> Result<Model> {
-        crate::urdf_check::check(text, source_name)?;
-        // urdf-rs reports some malformed input by panicking deep in its XML layer; that must not
-        // reach the user as a panic.
-        let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
-        let robot = match parsed {
-            Ok(Ok(r)) => r,
-            Ok(Err(e)) => {
-                return Err(Error::UrdfSyntax {
-                    source_name: source_name.to_string(),
-                    message: e.to_string(),
-                });
-            }
-            Err(_) => {
-                return Err(Error::UrdfSyntax {
-                    source_name: source_name.to_string(),
-                    message: "the XML parser could not read this text".into(),
-                });
-            }
-        };
-        Model::from_urdf_robot(&robot, text, source_name, options)
+        let prepared = crate::urdf_read::prepare(text, source_name)?;
+        // urdf-rs reads the structural pass's canonical copy: URDF's own elements only.
+        let robot = urdf_rs::read_from_string(&prepared.text).map_err(|e| Error::UrdfSyntax {
+            source_name: source_name.to_string(),
+            message: e.to_string(),
+        })?;
+        Model::from_urdf_robot(&robot, text, source_name, options, prepared)
     }
 
     fn from_urdf_robot(
@@ -275,6 +312,7 @@ impl Model {
         text: &str,
         src: &str,
         options: &LoadOptions,
+        prepared: crate::urdf_read::Prepared,
     ) -> Result<Model> {
         if robot.links.is_empty() {
             return Err(Error::model(src, "robot", "the robot has no <link>"));
@@ -409,41 +447,41 @@ impl Model {
         }
 
         let mut links = Vec::with_capacity(order.len());
-        // Non-physical inertias, all of them, so a user can mend the file in one go.
-        let mut nonphysical: Vec<(String, String)> = Vec::new();
+        let mut defects: Vec<Option<Defect>> = Vec::with_capacity(order.len());
+        let mut massless_inertia: Vec<bool> = Vec::with_capacity(order.len());
         for &o in &order {
-            let (mut link, problem) = Self::build_link(&robot.links[o], src)?;
+            let (mut link, defect, massless) = Self::build_link(&robot.links[o], src)?;
             link.visuals = Self::build_visuals(&robot.links[o], &robot.materials);
-            if let Some(p) = problem {
-                nonphysical.push((link.name.clone(), p));
-            }
             links.push(link);
+            defects.push(defect);
+            massless_inertia.push(massless);
         }
-        let mut warnings = Vec::new();
-        if !nonphysical.is_empty() {
-            if options.physical_inertia {
-                let (first, msg) = &nonphysical[0];
-                let others: Vec<String> = nonphysical[1..]
-                    .iter()
-                    .map(|(n, _)| format!("\"{n}\""))
-                    .collect();
-                let also = if others.is_empty() {
-                    String::new()
-                } else {
-                    format!("; links {} have the same problem", others.join(", "))
-                };
-                return Err(Error::model(
-                    src,
-                    format!("link \"{first}\""),
-                    format!(
-                        "{msg}{also} (to load such tensors as given, as Pinocchio does, allow non-physical inertias)"
-                    ),
-                ));
-            }
-            for (n, m) in &nonphysical {
-                warnings.push(format!("{src}: link \"{n}\": {m}; loaded as given"));
-            }
+        // The links that never move: the root, and every link welded to one that never moves.
+        let mut immobile = vec![false; order.len()];
+        immobile[0] = true;
+        for &j in &joint_order {
+            let uj = &robot.joints[j];
+            let (p, c) = (
+                new_index[link_by_name[uj.parent.link.as_str()]],
+                new_index[link_by_name[uj.child.link.as_str()]],
+            );
+            immobile[c] = immobile[p] && uj.joint_type == urdf_rs::JointType::Fixed;
         }
+        let (skipped, mut warnings): (Vec<Warning>, Vec<Warning>) = prepared
+            .warnings
+            .into_iter()
+            .partition(|w| w.kind == WarningKind::SkippedElement);
+        let line_of = |name: &str| prepared.link_lines.get(name).copied();
+        Self::apply_inertia_policy(
+            src,
+            options.inertia,
+            &mut links,
+            &defects,
+            &massless_inertia,
+            &immobile,
+            &line_of,
+            &mut warnings,
+        )?;
         let mut joints = Vec::with_capacity(joint_order.len());
         for (n, &j) in joint_order.iter().enumerate() {
             let uj = &robot.joints[j];
@@ -459,37 +497,15 @@ impl Model {
             links[joint.child].parent_joint = Some(n);
             joints.push(joint);
         }
+        let joint_line = |name: &str| prepared.joint_lines.get(name).copied();
         // Mimics name their leader by joint name; resolve once every joint has its index.
+        // urdfdom keeps every <mimic> it can read and leaves their meaning to its users; a
+        // <mimic> that cannot couple two coordinates is ignored here, with a warning.
+        let mut direct: Vec<Option<Mimic>> = vec![None; joints.len()];
         for (n, &j) in joint_order.iter().enumerate() {
             let uj = &robot.joints[j];
             let Some(m) = &uj.mimic else { continue };
             let el = format!("joint \"{}\"", uj.name);
-            let leader = joint_order
-                .iter()
-                .position(|&k| robot.joints[k].name == m.joint)
-                .ok_or_else(|| {
-                    Error::model(
-                        src,
-                        el.clone(),
-                        format!("<mimic> names an unknown joint \"{}\"", m.joint),
-                    )
-                })?;
-            if leader == n {
-                return Err(Error::model(src, el, "<mimic> names the joint itself"));
-            }
-            if robot.joints[joint_order[leader]].mimic.is_some() {
-                return Err(Error::model(
-                    src,
-                    el,
-                    format!(
-                        "<mimic> names joint \"{}\", which itself mimics another joint; mimic the first leader directly",
-                        m.joint
-                    ),
-                ));
-            }
-            if joints[n].kind == JointKind::Fixed || joints[leader].kind == JointKind::Fixed {
-                return Err(Error::model(src, el, "<mimic> needs two movable joints"));
-            }
             let multiplier = m.multiplier.unwrap_or(1.0);
             let offset = m.offset.unwrap_or(0.0);
             if !multiplier.is_finite() || !offset.is_finite() {
@@ -499,12 +515,83 @@ impl Model {
                     "<mimic> multiplier and offset must be finite",
                 ));
             }
-            joints[n].mimic = Some(Mimic {
-                leader,
-                multiplier,
-                offset,
-            });
+            let leader = joint_order
+                .iter()
+                .position(|&k| robot.joints[k].name == m.joint);
+            let why = match leader {
+                None => Some(format!(
+                    "<mimic> names an unknown joint \"{}\"; ignored (the joint moves on its own), as urdfdom and Pinocchio do",
+                    m.joint
+                )),
+                Some(l) if l == n => Some(
+                    "<mimic> names the joint itself; ignored (the joint moves on its own)".into(),
+                ),
+                Some(_) if joints[n].kind == JointKind::Fixed => Some(format!(
+                    "<mimic joint=\"{}\"> on a fixed joint is ignored, as urdfdom does: a weld has no coordinate to couple",
+                    m.joint
+                )),
+                Some(l) if joints[l].kind == JointKind::Fixed => Some(format!(
+                    "<mimic> names joint \"{}\", which is fixed; ignored (the joint moves on its own): a weld has no coordinate to follow",
+                    m.joint
+                )),
+                Some(_) => None,
+            };
+            match (why, leader) {
+                (Some(message), _) => warnings.push(Warning {
+                    kind: WarningKind::IgnoredMimic,
+                    source: src.to_string(),
+                    element: el,
+                    line: joint_line(&uj.name),
+                    message,
+                }),
+                (None, Some(leader)) => {
+                    direct[n] = Some(Mimic {
+                        leader,
+                        multiplier,
+                        offset,
+                    })
+                }
+                (None, None) => unreachable!("an unknown leader has a reason"),
+            }
         }
+        // A follower of a follower follows the first leader: q = m₁(m₂ q + o₂) + o₁. A ring of
+        // mimics has no leader; its joints move on their own.
+        for n in 0..joints.len() {
+            let Some(first) = direct[n] else { continue };
+            let mut m = first;
+            let mut seen = vec![n];
+            let mut ring = false;
+            while let Some(next) = direct[m.leader] {
+                if seen.contains(&m.leader) {
+                    ring = true;
+                    break;
+                }
+                seen.push(m.leader);
+                m = Mimic {
+                    leader: next.leader,
+                    multiplier: m.multiplier * next.multiplier,
+                    offset: m.multiplier * next.offset + m.offset,
+                };
+            }
+            if ring || m.leader == n {
+                warnings.push(Warning {
+                    kind: WarningKind::IgnoredMimic,
+                    source: src.to_string(),
+                    element: format!("joint \"{}\"", joints[n].name),
+                    line: joint_line(&joints[n].name),
+                    message: format!(
+                        "<mimic> is part of a ring of mimics ({}) that no joint leads; ignored (the joint moves on its own)",
+                        seen.iter()
+                            .map(|&k| format!("\"{}\"", joints[k].name))
+                            .collect::<Vec<_>>()
+                            .join(" → ")
+                    ),
+                });
+                continue;
+            }
+            joints[n].mimic = Some(m);
+        }
+        warnings.extend(skipped);
         Ok(Model {
             name: robot.name.clone(),
             source: src.to_string(),
@@ -515,8 +602,9 @@ impl Model {
         })
     }
 
-    /// The link, and the reason its inertia is not physical if it is not.
-    fn build_link(l: &urdf_rs::Link, src: &str) -> Result<(Link, Option<String>)> {
+    /// The link as the file gives it, what is wrong with its inertia tensor (if anything), and
+    /// whether it has zero mass with a non-zero tensor.
+    fn build_link(l: &urdf_rs::Link, src: &str) -> Result<(Link, Option<Defect>, bool)> {
         let el = format!("link \"{}\"", l.name);
         let inertial = &l.inertial;
         let mass = inertial.mass.value;
@@ -547,38 +635,12 @@ impl Model {
         let frame = pose(o);
         let r = frame.rotation.to_rotation_matrix();
         let inertia = r.matrix() * local * r.matrix().transpose();
-        if mass == 0.0 && vals.iter().any(|v| *v != 0.0) {
-            return Err(Error::model(
-                src,
-                el,
-                "has zero mass but a non-zero inertia tensor",
-            ));
-        }
-        let mut problem = None;
-        if mass > 0.0 {
-            let eig = local.symmetric_eigen().eigenvalues;
-            let scale = eig.amax().max(f64::MIN_POSITIVE);
-            let tol = 1e-9 * scale;
-            if eig.iter().any(|e| *e < -tol) {
-                return Err(Error::model(
-                    src,
-                    el,
-                    format!(
-                        "<inertia> is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-                        eig[0], eig[1], eig[2]
-                    ),
-                ));
-            }
-            for k in 0..3 {
-                let (a, b, c) = (eig[k], eig[(k + 1) % 3], eig[(k + 2) % 3]);
-                if a > b + c + tol {
-                    problem = Some(format!(
-                        "<inertia> violates the triangle inequality: principal moment {a:.6e} exceeds the sum of the other two ({b:.6e} + {c:.6e}), which no rigid body can have"
-                    ));
-                    break;
-                }
-            }
-        }
+        let massless = mass == 0.0 && vals.iter().any(|v| *v != 0.0);
+        let defect = if mass > 0.0 {
+            crate::inertia::defect(&local)
+        } else {
+            None
+        };
         let link = Link {
             name: l.name.clone(),
             mass,
@@ -588,7 +650,157 @@ impl Model {
             child_joints: Vec::new(),
             visuals: Vec::new(),
         };
-        Ok((link, problem))
+        Ok((link, defect, massless))
+    }
+
+    /// Applies `policy` to the links' impossible inertia tensors; see [`InertiaPolicy`].
+    #[allow(clippy::too_many_arguments)]
+    fn apply_inertia_policy(
+        src: &str,
+        policy: InertiaPolicy,
+        links: &mut [Link],
+        defects: &[Option<Defect>],
+        massless_inertia: &[bool],
+        immobile: &[bool],
+        line_of: &dyn Fn(&str) -> Option<u64>,
+        warnings: &mut Vec<Warning>,
+    ) -> Result<()> {
+        let at = |i: usize| match line_of(&links[i].name) {
+            Some(l) => format!("\"{}\" (line {l})", links[i].name),
+            None => format!("\"{}\"", links[i].name),
+        };
+        // Strict: every moving link with an impossible tensor, at once, so that a user can mend
+        // the file in one go.
+        if policy == InertiaPolicy::Strict {
+            let bad: Vec<usize> = (0..links.len())
+                .filter(|&i| !immobile[i] && (defects[i].is_some() || massless_inertia[i]))
+                .collect();
+            if let Some(&first) = bad.first() {
+                let what = match defects[first] {
+                    Some(d) => d.to_string(),
+                    None => "has zero mass but a non-zero inertia tensor".to_string(),
+                };
+                let also = if bad.len() > 1 {
+                    format!(
+                        "; links {} have impossible tensors too",
+                        bad[1..]
+                            .iter()
+                            .map(|&i| at(i))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                } else {
+                    String::new()
+                };
+                return Err(Error::model(
+                    src,
+                    format!("link {}", at(first)),
+                    format!(
+                        "{what}{also} (refused by --strict-inertia; without it such a tensor is loaded as given, with a warning, and --repair-inertia replaces it by the nearest physical one)"
+                    ),
+                ));
+            }
+        }
+        // Links that never move: one warning for all of them.
+        let still: Vec<usize> = (0..links.len())
+            .filter(|&i| immobile[i] && defects[i].is_some())
+            .collect();
+        if !still.is_empty() {
+            let list: Vec<String> = still
+                .iter()
+                .map(|&i| {
+                    let d = defects[i].expect("listed for its defect");
+                    let kind = match d {
+                        Defect::Negative { .. } => "a negative principal moment",
+                        Defect::Triangle { .. } => "a moment above the sum of the other two",
+                    };
+                    format!("{} ({kind}, by {:.3e} kg·m²)", at(i), d.size())
+                })
+                .collect();
+            let done = if policy == InertiaPolicy::Repair {
+                "repaired all the same (--repair-inertia)"
+            } else {
+                "loaded as given"
+            };
+            warnings.push(Warning {
+                kind: WarningKind::ImmobileInertia,
+                source: src.to_string(),
+                element: if still.len() == 1 {
+                    format!("link {}", list[0])
+                } else {
+                    format!("links {}", list.join(", "))
+                },
+                line: None,
+                message: format!(
+                    "{} no rigid body can have; {} never move (the fixed root and what is welded to it), so {} cannot change any joint's wrench: only mass and centre of mass enter, through the welds' reactions; {done}",
+                    if still.len() == 1 {
+                        "an inertia tensor"
+                    } else {
+                        "inertia tensors"
+                    },
+                    if still.len() == 1 { "it does" } else { "they" },
+                    if still.len() == 1 {
+                        "its tensor"
+                    } else {
+                        "their tensors"
+                    },
+                ),
+            });
+        }
+        for i in 0..links.len() {
+            let line = line_of(&links[i].name);
+            let element = format!("link \"{}\"", links[i].name);
+            if massless_inertia[i] {
+                let t = &links[i].inertia;
+                warnings.push(Warning {
+                    kind: WarningKind::MasslessInertia,
+                    source: src.to_string(),
+                    element: element.clone(),
+                    line,
+                    message: format!(
+                        "has zero mass but a non-zero inertia tensor (largest entry {:.3e} kg·m²); loaded massless: a body without mass has no rotational inertia",
+                        t.amax()
+                    ),
+                });
+                links[i].inertia = Matrix3::zeros();
+                continue;
+            }
+            let Some(d) = defects[i] else { continue };
+            if policy == InertiaPolicy::Repair {
+                let before = links[i].inertia;
+                let after = crate::inertia::nearest_physical(&before);
+                let (m, _) = crate::inertia::principal(&after);
+                links[i].inertia = after;
+                if immobile[i] {
+                    continue;
+                }
+                let change = (after - before).norm();
+                warnings.push(Warning {
+                    kind: WarningKind::RepairedInertia,
+                    source: src.to_string(),
+                    element,
+                    line,
+                    message: format!(
+                        "{d}; replaced by the nearest physical tensor (--repair-inertia): principal moments {:.4e}, {:.4e}, {:.4e} kg·m², a change of {change:.3e} kg·m² in the Frobenius norm ({:.1} % of the tensor's)",
+                        m[0],
+                        m[1],
+                        m[2],
+                        100.0 * change / before.norm().max(f64::MIN_POSITIVE)
+                    ),
+                });
+            } else if !immobile[i] {
+                warnings.push(Warning {
+                    kind: WarningKind::NonphysicalInertia,
+                    source: src.to_string(),
+                    element,
+                    line,
+                    message: format!(
+                        "{d}; loaded as given, as Pinocchio does (--repair-inertia replaces it by the nearest physical tensor, --strict-inertia refuses it)"
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 
     fn build_visuals(l: &urdf_rs::Link, materials: &[urdf_rs::Material]) -> Vec<Visual> {

@@ -181,6 +181,10 @@ pub struct RunReport {
     pub m12_sign: Option<&'static str>,
     /// What the run did that a user should know (e.g. a motion outside the joint limits).
     pub warnings: Vec<String>,
+    /// What the loader accepted in the robot's URDF but a user should know (an impossible
+    /// inertia, an ignored `<mimic>`, skipped elements), each with its file, element and line.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub load_warnings: Vec<crate::model::Warning>,
     /// Per joint: peaks, RMS, power, energy, bearing loads and the verdict against the URDF's
     /// ratings (see [`crate::sizing`]).
     pub sizing: Sizing,
@@ -577,6 +581,7 @@ pub fn simulate_with(
             max_error: use_reference.then(|| tracker.errors().to_vec()),
             m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
+            load_warnings: model.warnings.clone(),
             sizing: sizing.finish(&model),
         },
         summary,

@@ -291,6 +291,18 @@ impl Scenario {
                         ));
                     }
                 }
+                // A negative principal moment beyond a free joint makes its mass matrix
+                // indefinite: its forward dynamics mean nothing.
+                if let Some((link, d)) = negative_inertia_beyond(model, joint.child) {
+                    return Err(Error::scenario(
+                        format!("drive of joint \"{}\"", joint.name),
+                        format!(
+                            "the joint is free, and it carries link \"{}\", whose inertia tensor has a negative principal moment ({:.4e} kg·m²): its motion has no meaning; load the robot with --repair-inertia (repair_inertia = true) to replace the tensor by the nearest physical one",
+                            model.links[link].name,
+                            d.moments()[0]
+                        ),
+                    ));
+                }
                 let child = &model.links[joint.child];
                 if subtree_mass(model, joint.child) == 0.0 {
                     return Err(Error::scenario(
@@ -319,6 +331,20 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The first link at or beyond `link` whose inertia tensor has a negative principal moment.
+fn negative_inertia_beyond(model: &Model, link: usize) -> Option<(usize, crate::inertia::Defect)> {
+    let l = &model.links[link];
+    if l.mass > 0.0
+        && let Some(d @ crate::inertia::Defect::Negative { .. }) =
+            crate::inertia::defect(&l.inertia)
+    {
+        return Some((link, d));
+    }
+    l.child_joints
+        .iter()
+        .find_map(|j| negative_inertia_beyond(model, model.joints[*j].child))
 }
 
 /// Total mass of a link and all links beyond it.

@@ -7,7 +7,8 @@
 //! gravity = [0.0, 0.0, -9.81]          # m/s², world axes (default: this)
 //! report_times = [0.5]                 # s (default: the end of the run)
 //! limits = "warn"                      # a prescribed motion outside <limit>: "warn" or "error"
-//! allow_nonphysical_inertia = false    # load inertias that break the triangle inequality
+//! strict_inertia = false               # refuse moving links whose inertia no body can have
+//! repair_inertia = false               # or replace such tensors by the nearest physical ones
 //!
 //! [joints.joint_a]                     # one table per driven joint
 //! motion = "-0.4*cos(PI*t/2)^2"        # q(t); derivatives are symbolic
@@ -34,7 +35,7 @@
 //! and must not be given a drive of its own.
 
 use crate::error::{Error, Result};
-use crate::model::{JointKind, LoadOptions, Model};
+use crate::model::{InertiaPolicy, JointKind, LoadOptions, Model};
 use crate::motion::TimeFunction;
 use crate::scenario::{Drive, LimitPolicy, Load, LoadAxes, Scenario};
 use nalgebra::Vector3;
@@ -94,7 +95,10 @@ struct FileSpec {
     gravity: Option<[f64; 3]>,
     report_times: Option<Vec<f64>>,
     limits: Option<String>,
+    /// Before strict_inertia: `false` meant strict (then the default), `true` the default now.
     allow_nonphysical_inertia: Option<bool>,
+    strict_inertia: Option<bool>,
+    repair_inertia: Option<bool>,
     #[serde(default)]
     joints: BTreeMap<String, JointSpec>,
     #[serde(default)]
@@ -186,15 +190,22 @@ fn component(c: &Component, context: &str) -> Result<TimeFunction> {
 impl ScenarioFile {
     /// Reads a scenario file.
     pub fn read(path: &Path) -> Result<ScenarioFile> {
+        ScenarioFile::read_with(path, None)
+    }
+
+    /// Reads a scenario file; `inertia`, where given, overrides the file's inertia policy (the
+    /// command line's `--strict-inertia` or `--repair-inertia`).
+    pub fn read_with(path: &Path, inertia: Option<InertiaPolicy>) -> Result<ScenarioFile> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        ScenarioFile::parse(
+        ScenarioFile::parse_with(
             &text,
             &path.display().to_string(),
             path.parent(),
             RobotSource::Files,
+            inertia,
         )
     }
 
@@ -204,6 +215,17 @@ impl ScenarioFile {
         name: &str,
         dir: Option<&Path>,
         robot: RobotSource,
+    ) -> Result<ScenarioFile> {
+        ScenarioFile::parse_with(text, name, dir, robot, None)
+    }
+
+    /// [`ScenarioFile::parse`], with the inertia policy's override of [`ScenarioFile::read_with`].
+    pub fn parse_with(
+        text: &str,
+        name: &str,
+        dir: Option<&Path>,
+        robot: RobotSource,
+        inertia: Option<InertiaPolicy>,
     ) -> Result<ScenarioFile> {
         let spec: FileSpec = toml::from_str(text).map_err(|e| {
             Error::scenario(
@@ -215,8 +237,24 @@ impl ScenarioFile {
             Some(d) if p.is_relative() => d.join(p),
             _ => p.to_path_buf(),
         };
+        let strict =
+            spec.strict_inertia.unwrap_or(false) || spec.allow_nonphysical_inertia == Some(false);
+        let repair = spec.repair_inertia.unwrap_or(false);
+        if strict && repair {
+            return Err(Error::scenario(
+                name,
+                "strict_inertia (or allow_nonphysical_inertia = false) and repair_inertia ask for opposite things; give one",
+            ));
+        }
+        let from_file = if strict {
+            InertiaPolicy::Strict
+        } else if repair {
+            InertiaPolicy::Repair
+        } else {
+            InertiaPolicy::Warn
+        };
         let options = LoadOptions {
-            physical_inertia: !spec.allow_nonphysical_inertia.unwrap_or(false),
+            inertia: inertia.unwrap_or(from_file),
         };
         let model = match robot {
             RobotSource::Files => {

@@ -31,7 +31,7 @@
 //! `limits = "error"`) is a row with its error; the others are unaffected.
 
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::model::{InertiaPolicy, Model};
 use crate::report::{LogOptions, RunOptions, simulate_with};
 use crate::scenario::{Drive, Scenario};
 use crate::scenario_file::ScenarioFile;
@@ -234,6 +234,11 @@ fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
 impl SweepFile {
     /// Reads a sweep file and its base scenario.
     pub fn read(path: &Path) -> Result<SweepFile> {
+        SweepFile::read_with(path, None)
+    }
+
+    /// Reads a sweep file; `inertia`, where given, overrides the base scenario's inertia policy.
+    pub fn read_with(path: &Path, inertia: Option<InertiaPolicy>) -> Result<SweepFile> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
@@ -246,7 +251,7 @@ impl SweepFile {
             )
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let base = ScenarioFile::read(&dir.join(&spec.scenario))?;
+        let base = ScenarioFile::read_with(&dir.join(&spec.scenario), inertia)?;
         let sweep = Sweep::new(
             base.model,
             base.scenario,

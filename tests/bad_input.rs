@@ -5,7 +5,7 @@
 //! The expected phrases are the messages of `src/model.rs`, `src/motion.rs`, `src/scenario.rs`
 //! and `src/report.rs`, in the shapes `src/error.rs` gives them: they are the crate's contract.
 
-use kinetostat::model::Model;
+use kinetostat::model::{InertiaPolicy, LoadOptions, Model};
 use kinetostat::motion::TimeFunction;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -38,10 +38,17 @@ fn missing<'a>(message: &str, expected: &[&'a str]) -> Vec<&'a str> {
 }
 
 /// Loads `file` from `tests/bad-input/`; it must be refused, without a panic, with a message that
-/// contains the file's name and every one of `expected`.
+/// contains the file's name and every one of `expected`. The files are loaded with
+/// `--strict-inertia`'s options, which refuse impossible inertia tensors on moving links (by
+/// default they load with a warning: `tests/urdf_tolerance.rs`) and change nothing else.
 fn check_urdf(file: &str, expected: &[&str]) {
     let path = bad_input(file);
-    let outcome = catch_unwind(AssertUnwindSafe(|| Model::from_urdf_file(&path)));
+    let strict = LoadOptions {
+        inertia: InertiaPolicy::Strict,
+    };
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        Model::from_urdf_file_with(&path, &strict)
+    }));
     let result = match outcome {
         Ok(r) => r,
         Err(p) => panic!(
@@ -308,8 +315,8 @@ fn check_cli(args: &[&str], expected: &[&str]) {
     }
 }
 
-/// `kinetostat simulate tests/bad-input/<file>` for every bad file: the library's message on
-/// stderr, a failure exit status, no panic.
+/// `kinetostat simulate tests/bad-input/<file> --strict-inertia` for every bad file: the
+/// library's message on stderr, a failure exit status, no panic (the flag as in `check_urdf`).
 #[test]
 fn cli_simulate_bad_urdf_files() {
     let problems: Vec<String> = URDF_CASES
@@ -318,7 +325,7 @@ fn cli_simulate_bad_urdf_files() {
             let rel = format!("tests/bad-input/{file}");
             let mut want = vec![rel.as_str(), "error"];
             want.extend_from_slice(expected);
-            cli_problem(&["simulate", &rel], &want)
+            cli_problem(&["simulate", &rel, "--strict-inertia", "--no-log"], &want)
         })
         .collect();
     assert!(problems.is_empty(), "\n{}", problems.join("\n\n"));

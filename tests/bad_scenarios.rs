@@ -218,8 +218,6 @@ scenario_cases! {
          "not the whole run (0 to 0.01 s)"];
     mimic_joint_driven: Read "mimic_joint_driven.toml" =>
         ["[joints.j2]", "mimics joint \"j1\"", "drive the leader instead"];
-    mimic_unknown_joint: Read "mimic_unknown_joint.toml" names "mimic_unknown_joint.urdf" =>
-        ["joint \"j2\"", "<mimic> names an unknown joint \"nosuch\""];
     limits_error: Run "limits_error.toml" =>
         ["joint \"joint_a\"", "leaves its limits [-3.14159, 3.14159]", "at t = 0.8125 s",
          "q = 3.25"];
@@ -385,7 +383,6 @@ fn cli_simulate_bad_scenario_files() {
         "unknown_joint.toml",
         "expression_does_not_parse.toml",
         "table_unsorted_times.toml",
-        "mimic_unknown_joint.toml",
         "robot_missing.toml",
         "expression_not_finite_at_run_time.toml",
         "limits_error.toml",

@@ -1,6 +1,6 @@
 //! Random input never panics: property tests (proptest) of the URDF loader and of scenario files.
 //!
-//! (a) Mutations of `robots/three_member.urdf` — byte ranges deleted, duplicated or replaced,
+//! (a) Mutations of `robots/three_member.urdf` and of a published file (TALOS's left arm) — byte ranges deleted, duplicated or replaced,
 //!     numeric attributes set to random numbers (NaN, infinities, huge, tiny, malformed), random
 //!     tags inserted — go through `Model::from_urdf_str`, which may accept or refuse them but must
 //!     not panic.
@@ -13,7 +13,7 @@
 //! A panic fails the property and proptest prints the smallest input it found. Failures are not
 //! persisted to files; the printed input is the reproduction.
 
-use kinetostat::model::Model;
+use kinetostat::model::{InertiaPolicy, LoadOptions, Model};
 use kinetostat::report;
 use kinetostat::scenario_file::{RobotSource, ScenarioFile};
 use proptest::prelude::*;
@@ -78,6 +78,15 @@ fn fragment() -> impl Strategy<Value = String> {
         "<mimic joint=\"joint_b\" multiplier=\"nan\"/>",
         "<mimic joint=\"nosuch\"/>",
         "<mimic/>",
+        "<material name=\"m\"><texture/></material>",
+        "<material><color/></material>",
+        "<gazebo reference=\"member1\"><plugin name=\"p\"/></gazebo>",
+        "<transmission name=\"t\"><joint name=\"joint_a\"/></transmission>",
+        "<xacro:include filename=\"x.xacro\"/>",
+        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"x\">",
+        "<visual><geometry/></visual>",
+        "<inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>",
+        "<inertial><mass value=\"1\"/><inertia ixx=\"-1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>",
         "<inertial><mass value=\"-1\"/></inertial>",
         "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>",
         "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
@@ -186,7 +195,30 @@ proptest! {
         }
         let text = String::from_utf8_lossy(&bytes);
         // Ok or Err are both fine; a panic fails the property.
-        let _ = Model::from_urdf_str(&text, "fuzz.urdf");
+        for inertia in [InertiaPolicy::Warn, InertiaPolicy::Strict, InertiaPolicy::Repair] {
+            let _ = Model::from_urdf_str_with(&text, "fuzz.urdf", &LoadOptions { inertia });
+        }
+    }
+}
+
+/// A published file with what the loader tolerates (mimics on fixed joints, gazebo and
+/// transmission elements, an impossible inertia on a moving link), mutated likewise.
+const TALOS_ARM: &str =
+    include_str!("data/corpus/example-robot-data/robots/talos_data/robots/talos_left_arm.urdf");
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    #[test]
+    fn mutated_published_urdf_never_panics(mutations in prop::collection::vec(mutation(), 1..5)) {
+        let mut bytes = TALOS_ARM.as_bytes().to_vec();
+        for m in &mutations {
+            apply(&mut bytes, m);
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        for inertia in [InertiaPolicy::Warn, InertiaPolicy::Strict, InertiaPolicy::Repair] {
+            let _ = Model::from_urdf_str_with(&text, "fuzz.urdf", &LoadOptions { inertia });
+        }
     }
 }
 

@@ -617,3 +617,56 @@ fn cart_pendulum_scenario_file() {
         "theta(1 s) = {theta} vs {theta_1s}: error {err:.3e} over the bound"
     );
 }
+
+/// A free joint carrying a link whose tensor has a negative principal moment is refused (its
+/// mass matrix can be indefinite); the same link behind prescribed joints only is run (its
+/// wrenches are Newton–Euler's, defined for any tensor), and `--repair-inertia`'s model runs
+/// free.
+#[test]
+fn a_free_joint_carrying_a_negative_principal_moment_is_refused_unless_repaired() {
+    use kinetostat::model::{InertiaPolicy, LoadOptions};
+    let text = std::fs::read_to_string(robots().join("cart_pendulum.urdf")).unwrap();
+    let bad = r#"<inertia ixx="1e-6" ixy="0" ixz="0" iyy="-1e-6" iyz="0" izz="1e-6"/>"#;
+    let text = text.replacen(
+        r#"<inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/>"#,
+        bad,
+        1,
+    );
+    assert!(text.contains(bad), "the bob's tensor was replaced");
+    let free_pivot = |model: &Model| {
+        let mut s = Scenario::hold_still(model, 1e-3, 0.01);
+        s.set_drive(
+            model,
+            "pivot",
+            Drive::Effort {
+                effort: TimeFunction::constant(0.0),
+                q0: 0.1,
+                v0: 0.0,
+            },
+        )
+        .unwrap();
+        s
+    };
+    let model = Model::from_urdf_str(&text, "negative_bob.urdf").unwrap();
+    let err = Simulation::new(Arc::new(model.clone()), free_pivot(&model))
+        .err()
+        .expect("a free joint carrying a negative moment is refused")
+        .to_string();
+    for want in [
+        "\"pivot\"",
+        "\"bob\"",
+        "negative principal moment",
+        "--repair-inertia",
+    ] {
+        assert!(err.contains(want), "{want:?} not in: {err}");
+    }
+    // Prescribed only: runs.
+    let held = Scenario::hold_still(&model, 1e-3, 0.01);
+    Simulation::new(Arc::new(model), held).expect("prescribed joints carry any tensor");
+    // Repaired: runs free.
+    let repair = LoadOptions {
+        inertia: InertiaPolicy::Repair,
+    };
+    let model = Model::from_urdf_str_with(&text, "negative_bob.urdf", &repair).unwrap();
+    Simulation::new(Arc::new(model.clone()), free_pivot(&model)).expect("the repaired bob swings");
+}

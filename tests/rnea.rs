@@ -20,7 +20,7 @@
 //! A last test counts heap allocations on this thread to show that `Rnea::compute` makes none.
 
 use kinetostat::analytic::SeedReference;
-use kinetostat::model::{JointKind, LoadOptions, Model};
+use kinetostat::model::{JointKind, Model};
 use kinetostat::motion::TimeFunction;
 use kinetostat::rnea::Rnea;
 use kinetostat::scenario::{Drive, Load, Scenario};
@@ -626,12 +626,8 @@ fn ur5_matches_pinocchio() {
 
 #[test]
 fn allegro_hand_matches_pinocchio() {
-    let options = LoadOptions {
-        physical_inertia: false,
-    };
-    let model =
-        Model::from_urdf_file_with(pinocchio_dir().join("allegro_right_hand.urdf"), &options)
-            .unwrap();
+    // Four impossible tensors, loaded as given (the default), as Pinocchio takes them.
+    let model = Model::from_urdf_file(pinocchio_dir().join("allegro_right_hand.urdf")).unwrap();
     let w = compare_with_pinocchio(&model, "allegro_right_hand.rnea.json");
     check("Allegro hand, 20 cases, RNEA vs Pinocchio 4.1", &w);
 }

@@ -1,5 +1,6 @@
-<!-- Used by mimic_unknown_joint.toml. BAD INPUT: joint "j2" has a <mimic> naming joint "nosuch", which the robot does not have.
-     Everything else in this file is valid. -->
+<!-- Joint "j2" has a <mimic> naming joint "nosuch", which the robot does not have. urdfdom and
+     Pinocchio load the file (the <mimic> couples nothing); so does kinetostat, with a warning.
+     Used by tests/urdf_tolerance.rs. -->
 <robot name="mimic">
   <link name="base"/>
   <joint name="j1" type="revolute">
