@@ -18,6 +18,9 @@ fn run(duration: f64, log: Option<(PathBuf, f64)>) {
             path,
             hz: Some(hz),
             package_paths: Vec::new(),
+            meshes: true,
+            layout: false,
+            reaction_joint: None,
         }),
         ..Default::default()
     };

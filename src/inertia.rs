@@ -156,6 +156,11 @@ pub fn nearest_physical(i: &Matrix3<f64>) -> Matrix3<f64> {
     if p == m {
         return (i + i.transpose()) * 0.5;
     }
+    // The apex (a tensor with no physical part, e.g. one negative moment and two zeros): exactly
+    // zero, not the rounding noise of reassembling it.
+    if p.norm() <= 1e-12 * m.norm() {
+        return Matrix3::zeros();
+    }
     let r = axes * Matrix3::from_diagonal(&p) * axes.transpose();
     (r + r.transpose()) * 0.5
 }

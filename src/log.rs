@@ -25,6 +25,7 @@
 //! Nothing in the file depends on the wall clock: the same inputs give the same bytes.
 
 use crate::error::{Error, Result};
+use crate::layout::{ArrowScale, SceneBounds};
 use crate::model::{Geometry, Model};
 use crate::scenario::{Drive, LoadAxes, Scenario};
 use crate::sim::StepResult;
@@ -36,9 +37,6 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-
-/// Scale of the force arrows in `/loads` (metres of arrow per newton).
-pub const ARROW_M_PER_N: f64 = 0.02;
 
 /// The default logging rate cap (Hz): every step up to 1 kHz, decimated above.
 pub const DEFAULT_LOG_HZ: f64 = 1000.0;
@@ -184,29 +182,50 @@ fn color(c: [f64; 4]) -> fm::Color {
     }
 }
 
-/// An arrow from `at` along `v` (scaled), or None for a zero vector.
-fn arrow(at: &Vector3<f64>, v: &Vector3<f64>, rgba: [f64; 4]) -> Option<fm::ArrowPrimitive> {
+/// An arrow from `at` along `v`, drawn at `scale`, or None for a zero vector. Its length (shaft
+/// and head) is `|v| · scale.m_per_n`.
+fn arrow(
+    at: &Vector3<f64>,
+    v: &Vector3<f64>,
+    rgba: [f64; 4],
+    scale: &ArrowScale,
+) -> Option<fm::ArrowPrimitive> {
     let n = v.norm();
-    if n < 1e-12 {
+    if n < 1e-12 || !n.is_finite() {
         return None;
     }
     let rot = UnitQuaternion::rotation_between(&Vector3::x(), v).unwrap_or_else(|| {
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
     });
-    let len = n * ARROW_M_PER_N;
-    let head = (0.25 * len).min(0.05);
+    let len = n * scale.m_per_n;
+    let head = (0.25 * len).min(scale.head_length);
     Some(fm::ArrowPrimitive {
         pose: Some(fpose(&Isometry3::from_parts(
             nalgebra::Translation3::from(*at),
             rot,
         ))),
-        shaft_length: (len - head).max(0.0),
-        shaft_diameter: 0.006,
+        shaft_length: len - head,
+        shaft_diameter: scale.shaft_diameter,
         head_length: head,
-        head_diameter: 0.015,
+        head_diameter: scale.head_diameter,
         color: Some(color(rgba)),
     })
 }
+
+/// A label beside an arrow's tip, of constant size on screen.
+fn label(at: &Vector3<f64>, text: String, rgba: [f64; 4]) -> fm::TextPrimitive {
+    fm::TextPrimitive {
+        pose: Some(fpose(&Isometry3::translation(at.x, at.y, at.z))),
+        billboard: true,
+        font_size: 12.0,
+        scale_invariant: true,
+        color: Some(color(rgba)),
+        text,
+    }
+}
+
+/// The colour of external loads' arrows.
+const LOAD_COLOR: [f64; 4] = [0.85, 0.1, 0.1, 1.0];
 
 /// Colour of the reaction arrow of joint k (a small fixed palette).
 fn joint_color(k: usize) -> [f64; 4] {
@@ -221,32 +240,7 @@ fn joint_color(k: usize) -> [f64; 4] {
     P[k % P.len()]
 }
 
-/// Where a mesh file named in a URDF is, if it can be found.
-pub fn resolve_mesh(
-    filename: &str,
-    urdf_dir: Option<&Path>,
-    package_paths: &[PathBuf],
-) -> Option<PathBuf> {
-    if let Some(rest) = filename.strip_prefix("package://") {
-        let (pkg, rel) = rest.split_once('/')?;
-        for base in package_paths {
-            for candidate in [base.join(pkg).join(rel), base.join(rel)] {
-                if candidate.is_file() {
-                    return Some(candidate);
-                }
-            }
-        }
-        return None;
-    }
-    let path = filename.strip_prefix("file://").unwrap_or(filename);
-    let p = Path::new(path);
-    let full = if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        urdf_dir?.join(p)
-    };
-    full.is_file().then_some(full)
-}
+pub use crate::meshes::resolve_mesh;
 
 /// What a run log needs to know besides the per-step results.
 pub struct LogSetup<'a> {
@@ -261,13 +255,33 @@ pub struct LogSetup<'a> {
     /// Whether the reference integrates the motion (runs with free joints): then
     /// `/analytic/joint_states` and `/error/joint_states` are written too.
     pub motion: bool,
-    /// Extra folders to look for `package://` meshes in.
+    /// Extra folders to look for `package://` meshes in (before `ROS_PACKAGE_PATH` and
+    /// `AMENT_PREFIX_PATH`: see [`crate::meshes`]).
     pub package_paths: &'a [PathBuf],
+    /// Whether mesh files are embedded in `/robot` (`ModelPrimitive.data`), so the file shows
+    /// them anywhere; otherwise a mesh is a `file://` URL of this machine.
+    ///
+    /// Each distinct file is read once ([`crate::meshes::MeshStore`]); each link using it
+    /// carries the bytes in its own entity (Foxglove has no way to share them), and the zstd
+    /// chunk compression stores the repeat about once, for meshes that are not too large.
+    /// Measured (tests/meshes.rs: two links held still for two steps, a 100 084 B binary STL of
+    /// pseudo-random triangles, which zstd shrinks only to 67 %): 14 358 B without the mesh,
+    /// 81 200 B with it on one link, 81 354 B on both (the second use adds 154 B, 0.15 % of the
+    /// mesh). Level 1's match finder loses repeats further back than about 150 KB of such data
+    /// (about 400 KB of a smooth surface mesh, which compresses 5×); beyond that each use costs
+    /// the mesh's compressed size again (a 1 MB random STL: 679 863 B once, 1 344 277 B twice;
+    /// a 980 KB surface mesh: 181 331 B once, 347 322 B twice).
+    pub meshes: bool,
+    /// Write a layout for the run beside the file (`run.mcap` → `run.layout.json`).
+    pub layout: bool,
+    /// The joint whose reaction components the layout plots (default: the base weld).
+    pub reaction_joint: Option<usize>,
 }
 
 struct Channels {
     tf: u16,
     loads: u16,
+    labels: u16,
     joint_states: u16,
     wrench: Vec<u16>,
     analytic: Vec<Option<u16>>,
@@ -300,6 +314,9 @@ struct LogWriter {
     /// and vectors are built once; each step only overwrites the numbers.
     tf_msg: fm::FrameTransforms,
     scene_msg: fm::SceneUpdate,
+    labels_msg: fm::SceneUpdate,
+    /// How forces are drawn.
+    arrows: ArrowScale,
     joints_msg: JointStates,
     /// Warnings found while writing (missing meshes, ...).
     pub warnings: Vec<String>,
@@ -364,6 +381,7 @@ impl LogWriter {
         let tf = add_channel(&mut writer, tf_sid, "/tf", "protobuf")?;
         let robot = add_channel(&mut writer, scene_sid, "/robot", "protobuf")?;
         let loads = add_channel(&mut writer, scene_sid, "/loads", "protobuf")?;
+        let labels = add_channel(&mut writer, scene_sid, "/labels", "protobuf")?;
         let joint_states = add_channel(&mut writer, js_sid, "/joint_states", "protobuf")?;
         let description = add_channel(&mut writer, desc_sid, "/robot_description", "protobuf")?;
         let mut wrench = Vec::new();
@@ -427,12 +445,36 @@ impl LogWriter {
                 add_channel(&mut writer, eff_sid, "/error/lagrange", "protobuf")?,
             ));
         }
+        let bounds = SceneBounds::of_run(model, setup.scenario);
+        let arrows = ArrowScale::of_run(model, setup.scenario, &bounds);
+        if setup.layout {
+            let spec = crate::layout::LayoutSpec {
+                model,
+                scenario: setup.scenario,
+                bounds,
+                analytic: setup.analytic,
+                lagrange,
+                reaction_joint: setup
+                    .reaction_joint
+                    .unwrap_or_else(|| crate::layout::default_reaction_joint(model)),
+            };
+            let layout_file = crate::layout::layout_path(&path);
+            let text = serde_json::to_string_pretty(&crate::layout::layout(&spec))
+                .expect("a layout is JSON");
+            std::fs::write(&layout_file, text + "\n").map_err(|e| {
+                log_error(
+                    &path,
+                    format!("cannot write the layout {}: {e}", layout_file.display()),
+                )
+            })?;
+        }
         let mut log = LogWriter {
             writer,
             path: path.clone(),
             channels: Channels {
                 tf,
                 loads,
+                labels,
                 joint_states,
                 wrench,
                 analytic,
@@ -459,6 +501,8 @@ impl LogWriter {
             messages: 0,
             tf_msg: fm::FrameTransforms::default(),
             scene_msg: fm::SceneUpdate::default(),
+            labels_msg: fm::SceneUpdate::default(),
+            arrows,
             joints_msg: JointStates { joints: Vec::new() },
             warnings: Vec::new(),
         };
@@ -466,6 +510,11 @@ impl LogWriter {
         let urdf_dir = Path::new(model.source.trim_end_matches(" (embedded)"))
             .parent()
             .map(|p| p.to_path_buf());
+        // Mesh files: each package found once, each file read once.
+        let mut mesh_resolver = crate::meshes::MeshResolver::new(
+            crate::meshes::PackageRoots::from_env(setup.package_paths.to_vec()),
+        );
+        let mut mesh_store = crate::meshes::MeshStore::new();
         let mut entities = Vec::new();
         for link in &model.links {
             let mut e = fm::SceneEntity {
@@ -520,23 +569,39 @@ impl LogWriter {
                         color: Some(c),
                     }),
                     Geometry::Mesh { filename, scale } => {
-                        match resolve_mesh(filename, urdf_dir.as_deref(), setup.package_paths) {
-                            Some(p) => e.models.push(fm::ModelPrimitive {
-                                pose,
-                                scale: Some(fvec(scale)),
-                                color: Some(c),
-                                override_color: v.color.is_some(),
-                                url: format!(
-                                    "file://{}",
-                                    p.canonicalize().unwrap_or(p.clone()).display()
-                                ),
-                                media_type: String::new(),
-                                data: Default::default(),
-                            }),
-                            None => log.warnings.push(format!(
-                                "link \"{}\": mesh \"{filename}\" not found; it is not drawn",
+                        let not_drawn = |why: &str| {
+                            format!(
+                                "link \"{}\": mesh \"{filename}\" {why}; it is not drawn",
                                 link.name
-                            )),
+                            )
+                        };
+                        let Some(p) = mesh_resolver.resolve(filename, urdf_dir.as_deref()) else {
+                            log.warnings.push(not_drawn("not found"));
+                            continue;
+                        };
+                        let prim = |url, media_type, data| fm::ModelPrimitive {
+                            pose,
+                            scale: Some(fvec(scale)),
+                            color: Some(c),
+                            override_color: v.color.is_some(),
+                            url,
+                            media_type,
+                            data,
+                        };
+                        if !setup.meshes {
+                            let url = format!(
+                                "file://{}",
+                                p.canonicalize().unwrap_or(p.clone()).display()
+                            );
+                            e.models.push(prim(url, String::new(), Default::default()));
+                            continue;
+                        }
+                        match mesh_store.load(&p) {
+                            Ok(m) => {
+                                e.models
+                                    .push(prim(String::new(), m.media_type.to_string(), m.data))
+                            }
+                            Err(err) => log.warnings.push(not_drawn(&err.to_string())),
                         }
                     }
                 }
@@ -569,7 +634,7 @@ impl LogWriter {
                 data: std::borrow::Cow::Borrowed(model.urdf.as_bytes()),
             })
             .map_err(|e| log_error(&path, e))?;
-        for (name, map) in scenario_metadata(setup) {
+        for (name, map) in scenario_metadata(setup, &log.arrows) {
             log.writer
                 .write_metadata(&mcap::records::Metadata {
                     name: name.into(),
@@ -654,22 +719,65 @@ impl LogWriter {
         }
         let entity = &mut scene.entities[0];
         entity.timestamp = Some(ts);
+        let mut labels = std::mem::take(&mut self.labels_msg);
+        if labels.entities.is_empty() {
+            labels.entities.push(fm::SceneEntity {
+                frame_id: "world".into(),
+                id: "labels".into(),
+                ..Default::default()
+            });
+        }
+        let texts = &mut labels.entities[0];
+        texts.timestamp = Some(ts);
+        texts.texts.clear();
         let arrows = &mut entity.arrows;
         arrows.clear();
-        for l in &r.loads {
-            arrows.extend(arrow(&l.point, &l.force, [0.85, 0.1, 0.1, 1.0]));
+        let scale = self.arrows;
+        // A label sits beside its arrow's middle (the tips of a robot's reaction arrows crowd
+        // together: they all carry the weight above).
+        let tip = |at: &Vector3<f64>, f: &Vector3<f64>| {
+            let side = f.cross(&Vector3::z());
+            let side = if side.norm() > 1e-9 * f.norm() {
+                side.normalize()
+            } else {
+                Vector3::x()
+            };
+            at + f * (0.5 * scale.m_per_n) + side * scale.head_diameter
+        };
+        for (k, l) in r.loads.iter().enumerate() {
+            if let Some(a) = arrow(&l.point, &l.force, LOAD_COLOR, &scale) {
+                arrows.push(a);
+                texts.texts.push(label(
+                    &tip(&l.point, &l.force),
+                    format!(
+                        "load {} on {} {:.2} N",
+                        k + 1,
+                        self.link_names[l.link],
+                        l.force.norm()
+                    ),
+                    LOAD_COLOR,
+                ));
+            }
         }
         for (k, w) in r.wrenches.iter().enumerate() {
             let child = self.joint_child[k];
-            arrows.extend(arrow(
-                &r.link_poses[child].translation.vector,
-                &w.force_world,
-                joint_color(k),
-            ));
+            let at = r.link_poses[child].translation.vector;
+            if let Some(a) = arrow(&at, &w.force_world, joint_color(k), &scale) {
+                arrows.push(a);
+                texts.texts.push(label(
+                    &tip(&at, &w.force_world),
+                    format!("{} {:.2} N", self.joints[k].2, w.force_world.norm()),
+                    joint_color(k),
+                ));
+            }
         }
         let loads = self.channels.loads;
         let written = self.write_proto(loads, t, &scene);
         self.scene_msg = scene;
+        written?;
+        let ch = self.channels.labels;
+        let written = self.write_proto(ch, t, &labels);
+        self.labels_msg = labels;
         written?;
         // /joint_states
         let mut joints_msg =
@@ -992,7 +1100,10 @@ fn log_error(path: &Path, e: impl std::fmt::Display) -> Error {
     }
 }
 
-fn scenario_metadata(setup: &LogSetup) -> Vec<(&'static str, BTreeMap<String, String>)> {
+fn scenario_metadata(
+    setup: &LogSetup,
+    arrows: &ArrowScale,
+) -> Vec<(&'static str, BTreeMap<String, String>)> {
     let (model, sc) = (setup.model, setup.scenario);
     let mut scenario = BTreeMap::new();
     scenario.insert("robot".into(), model.name.clone());
@@ -1004,7 +1115,6 @@ fn scenario_metadata(setup: &LogSetup) -> Vec<(&'static str, BTreeMap<String, St
         format!("{} {} {}", sc.gravity.x, sc.gravity.y, sc.gravity.z),
     );
     scenario.insert("log_stride_steps".into(), format!("{}", setup.stride));
-    scenario.insert("arrow_scale_m_per_N".into(), format!("{ARROW_M_PER_N}"));
     for (j, d) in sc.drives.iter().enumerate() {
         let name = &model.joints[j].name;
         let text = match d {
@@ -1040,5 +1150,23 @@ fn scenario_metadata(setup: &LogSetup) -> Vec<(&'static str, BTreeMap<String, St
     program.insert("name".into(), "kinetostat".into());
     program.insert("version".into(), env!("CARGO_PKG_VERSION").into());
     program.insert("wrench_convention".into(), crate::report::CONVENTION.into());
-    vec![("scenario", scenario), ("kinetostat", program)]
+    let mut display = BTreeMap::new();
+    display.insert("arrow_scale_m_per_N".into(), format!("{}", arrows.m_per_n));
+    display.insert(
+        "arrow_reference_force_N".into(),
+        format!("{}", arrows.reference_force),
+    );
+    display.insert(
+        "arrows".into(),
+        "/loads: each external force (red) at its point, and each joint's reaction force on its child link at the joint, in world axes; an arrow's length (shaft and head) is |F| times arrow_scale_m_per_N, which draws the larger of the robot's weight and its largest external load as long as half the robot's box diagonal. /labels: what each arrow is and its magnitude".into(),
+    );
+    display.insert(
+        "links".into(),
+        "/robot: the URDF's visuals at their own size (no display thickness is added)".into(),
+    );
+    vec![
+        ("scenario", scenario),
+        ("kinetostat", program),
+        ("display", display),
+    ]
 }

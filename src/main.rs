@@ -62,9 +62,18 @@ enum Command {
         /// Write plots (SVG and PNG) of every joint's effort and constraint components into DIR.
         #[arg(long, value_name = "DIR")]
         plot: Option<PathBuf>,
-        /// A folder to look for package:// meshes in (repeatable).
+        /// A folder to look for package:// meshes in (repeatable; searched before
+        /// ROS_PACKAGE_PATH and AMENT_PREFIX_PATH).
         #[arg(long, value_name = "DIR")]
         package_path: Vec<PathBuf>,
+        /// Do not embed the mesh files in the log: name them by file:// URLs of this machine
+        /// (a smaller file, whose meshes only Foxglove desktop on this machine shows).
+        #[arg(long)]
+        no_meshes: bool,
+        /// The joint whose reaction components the run's layout (NAME.layout.json, written
+        /// beside the log) plots; default: the base weld, the root's first joint.
+        #[arg(long, value_name = "JOINT")]
+        reaction_joint: Option<String>,
         #[command(flatten)]
         load: LoadFlags,
         /// Exit with a failure status if any joint exceeds its URDF <limit effort> or
@@ -223,6 +232,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             log_hz,
             no_log,
             package_path,
+            no_meshes,
+            reaction_joint,
             plot,
             check_limits,
             quiet,
@@ -261,10 +272,17 @@ fn run(cli: Cli) -> Result<(), Error> {
             let out = out.or(file_log.out.clone());
             let log_hz = log_hz.or(file_log.hz);
             let package_path = packages;
+            let reaction_joint = match reaction_joint.or(file_log.reaction_joint.clone()) {
+                Some(name) => Some(model.require_joint(&name, "--reaction-joint")?),
+                None => None,
+            };
             let log = logging.then(|| report::LogOptions {
                 path: out.unwrap_or_else(|| PathBuf::from(format!("{}.mcap", model.name))),
                 hz: log_hz,
                 package_paths: package_path,
+                meshes: !no_meshes && file_log.meshes.unwrap_or(true),
+                layout: true,
+                reaction_joint,
             });
             let log_path = log.as_ref().map(|l| l.path.clone());
             let interrupted = Arc::new(AtomicBool::new(false));
@@ -329,9 +347,10 @@ fn run(cli: Cli) -> Result<(), Error> {
                     eprintln!("kinetostat: warning: {w}");
                 }
                 eprintln!(
-                    "kinetostat: wrote {} ({} messages); open it in Foxglove, layout foxglove/kinetostat-layout.json",
+                    "kinetostat: wrote {} ({} messages) and its layout {}; open both in Foxglove (Layouts > Import from file)",
                     s.path.display(),
-                    s.messages
+                    s.messages,
+                    kinetostat::layout::layout_path(&s.path).display()
                 );
             }
             let exceeded = report.sizing.exceeded();

@@ -249,8 +249,8 @@ pub struct Model {
     pub joints: Vec<Joint>,
     /// The URDF text the model was built from.
     pub urdf: String,
-    /// What the loader accepted but a user should know, in the file's order of concern: the
-    /// structural pass's (skipped elements, empty textures), then links', then joints'.
+    /// What the loader accepted but a user should know: empty textures, then links' inertias,
+    /// then joints' mimics, then the skipped elements (the least of them).
     pub warnings: Vec<Warning>,
 }
 
@@ -554,40 +554,53 @@ impl Model {
                 (None, None) => unreachable!("an unknown leader has a reason"),
             }
         }
-        // A follower of a follower follows the first leader: q = m₁(m₂ q + o₂) + o₁. A ring of
-        // mimics has no leader; its joints move on their own.
-        for n in 0..joints.len() {
-            let Some(first) = direct[n] else { continue };
-            let mut m = first;
-            let mut seen = vec![n];
-            let mut ring = false;
-            while let Some(next) = direct[m.leader] {
-                if seen.contains(&m.leader) {
-                    ring = true;
-                    break;
+        // A ring of mimics has no leader: its joints move on their own.
+        let in_ring = |n: usize| {
+            let mut k = n;
+            for _ in 0..direct.len() {
+                match direct[k] {
+                    Some(m) if m.leader == n => return true,
+                    Some(m) => k = m.leader,
+                    None => return false,
                 }
-                seen.push(m.leader);
+            }
+            false
+        };
+        let ring: Vec<usize> = (0..joints.len()).filter(|&n| in_ring(n)).collect();
+        for &n in &ring {
+            let mut members = vec![n];
+            let mut k = direct[n].expect("a ring member has a mimic").leader;
+            while k != n {
+                members.push(k);
+                k = direct[k].expect("a ring member has a mimic").leader;
+            }
+            warnings.push(Warning {
+                kind: WarningKind::IgnoredMimic,
+                source: src.to_string(),
+                element: format!("joint \"{}\"", joints[n].name),
+                line: joint_line(&joints[n].name),
+                message: format!(
+                    "<mimic> is part of a ring of mimics ({} → back) that no joint leads; ignored (the joint moves on its own)",
+                    members
+                        .iter()
+                        .map(|&k| format!("\"{}\"", joints[k].name))
+                        .collect::<Vec<_>>()
+                        .join(" → ")
+                ),
+            });
+        }
+        for &n in &ring {
+            direct[n] = None;
+        }
+        // A follower of a follower follows the first leader: q = m₁(m₂ q + o₂) + o₁.
+        for n in 0..joints.len() {
+            let Some(mut m) = direct[n] else { continue };
+            while let Some(next) = direct[m.leader] {
                 m = Mimic {
                     leader: next.leader,
                     multiplier: m.multiplier * next.multiplier,
                     offset: m.multiplier * next.offset + m.offset,
                 };
-            }
-            if ring || m.leader == n {
-                warnings.push(Warning {
-                    kind: WarningKind::IgnoredMimic,
-                    source: src.to_string(),
-                    element: format!("joint \"{}\"", joints[n].name),
-                    line: joint_line(&joints[n].name),
-                    message: format!(
-                        "<mimic> is part of a ring of mimics ({}) that no joint leads; ignored (the joint moves on its own)",
-                        seen.iter()
-                            .map(|&k| format!("\"{}\"", joints[k].name))
-                            .collect::<Vec<_>>()
-                            .join(" → ")
-                    ),
-                });
-                continue;
             }
             joints[n].mimic = Some(m);
         }

@@ -156,7 +156,11 @@ impl JointError {
 }
 
 /// A whole run's report.
+///
+/// Serialized with every negative zero written as `0.0` (through a wrapping serializer, at the
+/// end of this file): JSON readers see the same zeros as the table.
 #[derive(Clone, Debug, Serialize)]
+#[serde(remote = "Self")]
 pub struct RunReport {
     pub robot: String,
     pub source: String,
@@ -369,6 +373,12 @@ pub struct LogOptions {
     pub hz: Option<f64>,
     /// Folders to find `package://` meshes in.
     pub package_paths: Vec<std::path::PathBuf>,
+    /// Embed the mesh files in the log (else `file://` URLs of this machine); default true.
+    pub meshes: bool,
+    /// Write a layout for the run beside the file (`run.mcap` → `run.layout.json`).
+    pub layout: bool,
+    /// The joint whose reaction components the layout plots (default: the base weld).
+    pub reaction_joint: Option<usize>,
 }
 
 /// Options of a run besides the model and the scenario.
@@ -449,6 +459,9 @@ pub fn simulate_with(
                 analytic: use_reference,
                 motion: reference.motion().is_some(),
                 package_paths: &lo.package_paths,
+                meshes: lo.meshes,
+                layout: lo.layout,
+                reaction_joint: lo.reaction_joint,
             };
             Some(crate::log::RunLog::create(
                 &setup,
@@ -592,91 +605,217 @@ fn is_zero(n: &usize) -> bool {
     *n == 0
 }
 
-fn v3(v: &[f64; 3]) -> String {
-    format!("{:>12.6} {:>12.6} {:>12.6}", v[0], v[1], v[2])
+// ---------------------------------------------------------------------------------------------
+// Numbers and columns as text.
+
+/// `v` in fixed notation with `prec` decimals (`{:.prec$}`), without the sign of a value that
+/// rounds to zero at that precision: `-1e-9` and `-0.0` print as `0.000000`, never `-0.000000`.
+pub fn fixed(v: f64, prec: usize) -> String {
+    unsigned(format!("{v:.prec$}"))
+}
+
+/// `v` in exponent notation with `prec` decimals (`{:.prec$e}`), without the sign of a zero:
+/// `-0.0` prints as `0.000e0`, never `-0.000e0`.
+pub fn sci(v: f64, prec: usize) -> String {
+    unsigned(format!("{v:.prec$e}"))
+}
+
+/// `v` with a negative zero made positive; every other value (NaN included) unchanged.
+pub fn unsigned_zero(v: f64) -> f64 {
+    if v == 0.0 { 0.0 } else { v }
+}
+
+/// A formatted number without its '-' where every digit of its mantissa is zero.
+fn unsigned(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest)
+            if rest
+                .split(['e', 'E'])
+                .next()
+                .is_some_and(|m| m.bytes().all(|b| b == b'0' || b == b'.')) =>
+        {
+            rest.to_string()
+        }
+        _ => text,
+    }
+}
+
+/// The length of `s` in characters: the unit in which `{:<w$}` pads.
+pub(crate) fn chars(s: &str) -> usize {
+    s.chars().count()
+}
+
+/// Column widths: each column's widest cell among `header` and `rows`, and at least `min`.
+pub(crate) fn widths<R: AsRef<[String]>>(header: &[&str], min: &[usize], rows: &[R]) -> Vec<usize> {
+    (0..header.len())
+        .map(|k| {
+            rows.iter()
+                .filter_map(|r| r.as_ref().get(k))
+                .map(|c| chars(c))
+                .chain([chars(header[k]), min[k]])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect()
+}
+
+/// One line of a table: two spaces, then the cells one space apart, each padded to its width
+/// (left-aligned, or right-aligned where `right`), without trailing spaces.
+pub(crate) fn write_row<C: AsRef<str>>(
+    s: &mut String,
+    cells: &[C],
+    widths: &[usize],
+    right: &[bool],
+) {
+    let mut line = String::from(" ");
+    for ((c, &w), &r) in cells.iter().zip(widths).zip(right) {
+        let c = c.as_ref();
+        let _ = if r {
+            write!(line, " {c:>w$}")
+        } else {
+            write!(line, " {c:<w$}")
+        };
+    }
+    s.push_str(line.trim_end());
+    s.push('\n');
+}
+
+/// A vector's three components, `fixed(_, 6)`.
+fn v3(v: &[f64; 3]) -> [String; 3] {
+    v.map(|x| fixed(x, 6))
 }
 
 impl RunReport {
-    /// The report as a table for a terminal.
+    /// The report as a table for a terminal. Every column is as wide as its widest entry (joint
+    /// names included), and no number prints as a negative zero.
     pub fn to_table(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
             "kinetostat: robot \"{}\" from {}\n  dt = {} s, duration = {} s ({} steps)",
-            self.robot, self.source, self.dt, self.duration, self.steps
+            self.robot,
+            self.source,
+            unsigned_zero(self.dt),
+            unsigned_zero(self.duration),
+            self.steps
         );
         let _ = writeln!(s, "  convention: {}", self.convention);
         for tr in &self.times {
-            let _ = writeln!(s, "\nt = {} s", tr.t);
+            let _ = writeln!(s, "\nt = {} s", unsigned_zero(tr.t));
             if let Some(seed) = &tr.seed {
-                let _ = writeln!(
-                    s,
-                    "  {:<30} {:>16} {:>16} {:>12}",
-                    "control effort", "simulated", "analytic", "difference"
-                );
-                for (name, c) in [
+                let header = ["control effort", "simulated", "analytic", "difference"];
+                let rows = [
                     ("M12 at A (N*m, about +X)", seed.m12),
                     ("F23 at B (N, along S3 = -X)", seed.f23),
-                ] {
-                    let _ = writeln!(
-                        s,
-                        "  {:<30} {:>16.10} {:>16.10} {:>12.3e}",
-                        name, c.simulated, c.analytic, c.difference
-                    );
+                ]
+                .map(|(name, c)| {
+                    [
+                        name.to_string(),
+                        fixed(c.simulated, 10),
+                        fixed(c.analytic, 10),
+                        sci(c.difference, 3),
+                    ]
+                });
+                let w = widths(&header, &[30, 16, 16, 12], &rows);
+                let right = [false, true, true, true];
+                write_row(&mut s, &header, &w, &right);
+                for r in &rows {
+                    write_row(&mut s, r, &w, &right);
                 }
             }
-            let _ = writeln!(
-                s,
-                "  {:<10} {:<10} {:>12} {:>12} {:>12} {:>12}",
-                "joint", "type", "position", "velocity", "acceleration", "actuation"
-            );
-            for j in &tr.joints {
-                let _ = writeln!(
-                    s,
-                    "  {:<10} {:<10} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
-                    j.name, j.kind, j.position, j.velocity, j.acceleration, j.actuation
-                );
+            let header = [
+                "joint",
+                "type",
+                "position",
+                "velocity",
+                "acceleration",
+                "actuation",
+            ];
+            let rows: Vec<[String; 6]> = tr
+                .joints
+                .iter()
+                .map(|j| {
+                    [
+                        j.name.clone(),
+                        j.kind.to_string(),
+                        fixed(j.position, 6),
+                        fixed(j.velocity, 6),
+                        fixed(j.acceleration, 6),
+                        fixed(j.actuation, 6),
+                    ]
+                })
+                .collect();
+            let w = widths(&header, &[10, 10, 12, 12, 12, 12], &rows);
+            let right = [false, false, true, true, true, true];
+            write_row(&mut s, &header, &w, &right);
+            for r in &rows {
+                write_row(&mut s, r, &w, &right);
             }
             for j in tr.joints.iter().filter(|j| j.limit != 0.0) {
                 let unit = if j.kind == "prismatic" { "N" } else { "N*m" };
                 let _ = writeln!(
                     s,
-                    "  {} is on its joint stop, which carries {:.6} {unit} along the axis (not in its actuation)",
-                    j.name, j.limit
+                    "  {} is on its joint stop, which carries {} {unit} along the axis (not in its actuation)",
+                    j.name,
+                    fixed(j.limit, 6)
                 );
             }
             let _ = writeln!(
                 s,
-                "  reaction wrenches, parent on child, about the joint origin:\n  {:<10} {:<6} {:>38}   {:>38}",
-                "joint", "axes", "force (N): x y z", "torque (N*m): x y z"
+                "  reaction wrenches, parent on child, about the joint origin:"
             );
+            // Columns: joint, axes, force x y z, a gap (three spaces in all), torque x y z.
+            let mut rows: Vec<[String; 9]> = Vec::new();
+            let mut push = |name: &str, axes: &str, f: &[f64; 3], t: &[f64; 3]| {
+                let [fx, fy, fz] = v3(f);
+                let [tx, ty, tz] = v3(t);
+                rows.push([
+                    name.to_string(),
+                    axes.to_string(),
+                    fx,
+                    fy,
+                    fz,
+                    String::new(),
+                    tx,
+                    ty,
+                    tz,
+                ]);
+            };
             for j in &tr.joints {
-                let _ = writeln!(
-                    s,
-                    "  {:<10} {:<6} {}   {}",
-                    j.name,
-                    "joint",
-                    v3(&j.force),
-                    v3(&j.torque)
-                );
-                let _ = writeln!(
-                    s,
-                    "  {:<10} {:<6} {}   {}",
-                    "",
-                    "world",
-                    v3(&j.force_world),
-                    v3(&j.torque_world)
-                );
+                push(&j.name, "joint", &j.force, &j.torque);
+                push("", "world", &j.force_world, &j.torque_world);
                 if let Some(a) = &j.analytic {
-                    let _ = writeln!(
-                        s,
-                        "  {:<10} {:<6} {}   {}",
-                        "",
-                        "ref",
-                        v3(&a.force),
-                        v3(&a.torque)
-                    );
+                    push("", "ref", &a.force, &a.torque);
                 }
+            }
+            let (force, torque) = ("force (N): x y z", "torque (N*m): x y z");
+            let mut w = widths(
+                &["joint", "axes", "", "", "", "", "", "", ""],
+                &[10, 6, 12, 12, 12, 1, 12, 12, 12],
+                &rows,
+            );
+            // Each group's label spans its three columns, right-aligned; a longer label widens
+            // the group's first column.
+            for (first, label) in [(2, force), (6, torque)] {
+                let span = w[first] + w[first + 1] + w[first + 2] + 2;
+                w[first] += chars(label).saturating_sub(span);
+            }
+            let groups = [
+                w[0],
+                w[1],
+                w[2] + w[3] + w[4] + 2,
+                w[5],
+                w[6] + w[7] + w[8] + 2,
+            ];
+            write_row(
+                &mut s,
+                &["joint", "axes", force, "", torque],
+                &groups,
+                &[false, false, true, false, true],
+            );
+            let right = [false, false, true, true, true, false, true, true, true];
+            for r in &rows {
+                write_row(&mut s, r, &w, &right);
             }
         }
         if let Some(errs) = &self.max_error {
@@ -686,7 +825,7 @@ impl RunReport {
                 self.steps + 1,
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
-            if let Some(h) = self.reference_substep {
+            if let Some(h) = self.reference_substep.map(unsigned_zero) {
                 let _ = writeln!(
                     s,
                     "  The reference integrates the motion (RK4, substep {h} s); position and velocity are\n  the largest absolute deviations of the simulated motion from it (rad or m, rad/s or m/s)."
@@ -699,23 +838,44 @@ impl RunReport {
                     self.impact_steps_skipped
                 );
             }
-            let width = errs
+            // name, actuation, force, torque, and where the reference integrates the motion,
+            // position and velocity.
+            let rows: Vec<Vec<String>> = errs
                 .iter()
-                .map(|e| e.name.len())
-                .max()
-                .unwrap_or(10)
-                .max(10);
-            for e in errs {
+                .map(|e| {
+                    let mut r = vec![
+                        e.name.clone(),
+                        sci(e.relative_actuation(), 2),
+                        sci(e.relative(max3(&e.force), max3(&e.force_scale)), 2),
+                        sci(e.relative(max3(&e.torque), max3(&e.torque_scale)), 2),
+                    ];
+                    if let (Some(p), Some(v)) = (e.position, e.velocity) {
+                        r.extend([sci(p, 2), sci(v, 2)]);
+                    }
+                    r
+                })
+                .collect();
+            let w = widths(&["", "", "", "", "", ""], &[10, 0, 0, 0, 0, 0], &rows);
+            for r in &rows {
                 let _ = write!(
                     s,
-                    "  {:<width$} actuation {:.2e}   force {:.2e}   torque {:.2e}",
-                    e.name,
-                    e.relative_actuation(),
-                    e.relative(max3(&e.force), max3(&e.force_scale)),
-                    e.relative(max3(&e.torque), max3(&e.torque_scale)),
+                    "  {:<w0$} actuation {:>w1$}   force {:>w2$}   torque {:>w3$}",
+                    r[0],
+                    r[1],
+                    r[2],
+                    r[3],
+                    w0 = w[0],
+                    w1 = w[1],
+                    w2 = w[2],
+                    w3 = w[3]
                 );
-                if let (Some(p), Some(v)) = (e.position, e.velocity) {
-                    let _ = write!(s, "   position {p:.2e}   velocity {v:.2e}");
+                if let [p, v] = &r[4..] {
+                    let _ = write!(
+                        s,
+                        "   position {p:>w4$}   velocity {v:>w5$}",
+                        w4 = w[4],
+                        w5 = w[5]
+                    );
                 }
                 let _ = writeln!(s);
             }
@@ -725,5 +885,305 @@ impl RunReport {
             let _ = writeln!(s, "\nsign of M12: {note}");
         }
         s
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON without negative zeros.
+
+impl Serialize for RunReport {
+    /// As derived, through a serializer that writes every `-0.0` as `0.0`.
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        RunReport::serialize(self, NoNegativeZero(serializer))
+    }
+}
+
+/// A serializer that writes every negative zero (f64 or f32) as a positive one and hands all
+/// else, nested values included, to the serializer it wraps. Its compound states
+/// (`SerializeSeq`, `SerializeStruct`, …) are the wrapped serializer's, wrapped the same way.
+struct NoNegativeZero<S>(S);
+
+/// A value to serialize through [`NoNegativeZero`].
+struct Unsigned<'a, T: ?Sized>(&'a T);
+
+impl<T: Serialize + ?Sized> Serialize for Unsigned<'_, T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize(NoNegativeZero(s))
+    }
+}
+
+macro_rules! forward {
+    ($($method:ident($t:ty)),* $(,)?) => {
+        $(fn $method(self, v: $t) -> std::result::Result<S::Ok, S::Error> {
+            self.0.$method(v)
+        })*
+    };
+}
+
+impl<S: serde::Serializer> serde::Serializer for NoNegativeZero<S> {
+    type Ok = S::Ok;
+    type Error = S::Error;
+    type SerializeSeq = NoNegativeZero<S::SerializeSeq>;
+    type SerializeTuple = NoNegativeZero<S::SerializeTuple>;
+    type SerializeTupleStruct = NoNegativeZero<S::SerializeTupleStruct>;
+    type SerializeTupleVariant = NoNegativeZero<S::SerializeTupleVariant>;
+    type SerializeMap = NoNegativeZero<S::SerializeMap>;
+    type SerializeStruct = NoNegativeZero<S::SerializeStruct>;
+    type SerializeStructVariant = NoNegativeZero<S::SerializeStructVariant>;
+
+    forward!(
+        serialize_bool(bool),
+        serialize_i8(i8),
+        serialize_i16(i16),
+        serialize_i32(i32),
+        serialize_i64(i64),
+        serialize_i128(i128),
+        serialize_u8(u8),
+        serialize_u16(u16),
+        serialize_u32(u32),
+        serialize_u64(u64),
+        serialize_u128(u128),
+        serialize_char(char),
+        serialize_str(&str),
+        serialize_bytes(&[u8]),
+        serialize_unit_struct(&'static str),
+    );
+
+    fn serialize_f32(self, v: f32) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_f32(if v == 0.0 { 0.0 } else { v })
+    }
+
+    fn serialize_f64(self, v: f64) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_f64(unsigned_zero(v))
+    }
+
+    fn serialize_none(self) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_none()
+    }
+
+    fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_some(&Unsigned(v))
+    }
+
+    fn serialize_unit(self) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_unit()
+    }
+
+    fn serialize_unit_variant(
+        self,
+        name: &'static str,
+        index: u32,
+        variant: &'static str,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_unit_variant(name, index, variant)
+    }
+
+    fn serialize_newtype_struct<T: ?Sized + Serialize>(
+        self,
+        name: &'static str,
+        v: &T,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        self.0.serialize_newtype_struct(name, &Unsigned(v))
+    }
+
+    fn serialize_newtype_variant<T: ?Sized + Serialize>(
+        self,
+        name: &'static str,
+        index: u32,
+        variant: &'static str,
+        v: &T,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        self.0
+            .serialize_newtype_variant(name, index, variant, &Unsigned(v))
+    }
+
+    fn serialize_seq(
+        self,
+        len: Option<usize>,
+    ) -> std::result::Result<Self::SerializeSeq, S::Error> {
+        self.0.serialize_seq(len).map(NoNegativeZero)
+    }
+
+    fn serialize_tuple(self, len: usize) -> std::result::Result<Self::SerializeTuple, S::Error> {
+        self.0.serialize_tuple(len).map(NoNegativeZero)
+    }
+
+    fn serialize_tuple_struct(
+        self,
+        name: &'static str,
+        len: usize,
+    ) -> std::result::Result<Self::SerializeTupleStruct, S::Error> {
+        self.0.serialize_tuple_struct(name, len).map(NoNegativeZero)
+    }
+
+    fn serialize_tuple_variant(
+        self,
+        name: &'static str,
+        index: u32,
+        variant: &'static str,
+        len: usize,
+    ) -> std::result::Result<Self::SerializeTupleVariant, S::Error> {
+        self.0
+            .serialize_tuple_variant(name, index, variant, len)
+            .map(NoNegativeZero)
+    }
+
+    fn serialize_map(
+        self,
+        len: Option<usize>,
+    ) -> std::result::Result<Self::SerializeMap, S::Error> {
+        self.0.serialize_map(len).map(NoNegativeZero)
+    }
+
+    fn serialize_struct(
+        self,
+        name: &'static str,
+        len: usize,
+    ) -> std::result::Result<Self::SerializeStruct, S::Error> {
+        self.0.serialize_struct(name, len).map(NoNegativeZero)
+    }
+
+    fn serialize_struct_variant(
+        self,
+        name: &'static str,
+        index: u32,
+        variant: &'static str,
+        len: usize,
+    ) -> std::result::Result<Self::SerializeStructVariant, S::Error> {
+        self.0
+            .serialize_struct_variant(name, index, variant, len)
+            .map(NoNegativeZero)
+    }
+
+    fn collect_str<T: ?Sized + std::fmt::Display>(
+        self,
+        v: &T,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        self.0.collect_str(v)
+    }
+
+    fn is_human_readable(&self) -> bool {
+        self.0.is_human_readable()
+    }
+}
+
+impl<C: serde::ser::SerializeSeq> serde::ser::SerializeSeq for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_element<T: ?Sized + Serialize>(
+        &mut self,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_element(&Unsigned(v))
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeTuple> serde::ser::SerializeTuple for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_element<T: ?Sized + Serialize>(
+        &mut self,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_element(&Unsigned(v))
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeTupleStruct> serde::ser::SerializeTupleStruct for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_field(&Unsigned(v))
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeTupleVariant> serde::ser::SerializeTupleVariant for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_field(&Unsigned(v))
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeMap> serde::ser::SerializeMap for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_key<T: ?Sized + Serialize>(&mut self, k: &T) -> std::result::Result<(), C::Error> {
+        self.0.serialize_key(&Unsigned(k))
+    }
+    fn serialize_value<T: ?Sized + Serialize>(
+        &mut self,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_value(&Unsigned(v))
+    }
+    fn serialize_entry<K: ?Sized + Serialize, V: ?Sized + Serialize>(
+        &mut self,
+        k: &K,
+        v: &V,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_entry(&Unsigned(k), &Unsigned(v))
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeStruct> serde::ser::SerializeStruct for NoNegativeZero<C> {
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        key: &'static str,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_field(key, &Unsigned(v))
+    }
+    fn skip_field(&mut self, key: &'static str) -> std::result::Result<(), C::Error> {
+        self.0.skip_field(key)
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
+    }
+}
+
+impl<C: serde::ser::SerializeStructVariant> serde::ser::SerializeStructVariant
+    for NoNegativeZero<C>
+{
+    type Ok = C::Ok;
+    type Error = C::Error;
+    fn serialize_field<T: ?Sized + Serialize>(
+        &mut self,
+        key: &'static str,
+        v: &T,
+    ) -> std::result::Result<(), C::Error> {
+        self.0.serialize_field(key, &Unsigned(v))
+    }
+    fn skip_field(&mut self, key: &'static str) -> std::result::Result<(), C::Error> {
+        self.0.skip_field(key)
+    }
+    fn end(self) -> std::result::Result<C::Ok, C::Error> {
+        self.0.end()
     }
 }

@@ -28,6 +28,7 @@
 //! out = "run.mcap"                     # relative to the working directory
 //! hz = 1000
 //! enabled = true
+//! meshes = true                        # embed mesh files; false: file:// URLs of this machine
 //! ```
 //!
 //! Joints a scenario does not mention are held still: at zero, or at the nearest limit where
@@ -84,6 +85,10 @@ pub struct LogSpec {
     pub out: Option<PathBuf>,
     pub hz: Option<f64>,
     pub enabled: Option<bool>,
+    /// Embed the mesh files in the log (default); `false` writes `file://` URLs instead.
+    pub meshes: Option<bool>,
+    /// The joint whose reaction components the run's layout plots (default: the base weld).
+    pub reaction_joint: Option<String>,
 }
 
 #[derive(Deserialize, Debug)]

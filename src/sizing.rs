@@ -24,6 +24,7 @@
 //! verdict: the margin is (limit − peak) / limit, negative when the limit is exceeded.
 
 use crate::model::{JointKind, Model};
+use crate::report::{fixed, unsigned_zero, widths, write_row};
 use crate::sim::StepResult;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -148,48 +149,41 @@ impl Sizing {
         for j in &self.joints {
             if let Some(c) = j.effort_limit.filter(|c| !c.pass) {
                 out.push(format!(
-                    "joint \"{}\": peak |effort| {:.6} {} at t = {} s exceeds <limit effort> {} (margin {:.1}%)",
+                    "joint \"{}\": peak |effort| {} {} at t = {} s exceeds <limit effort> {} (margin {}%)",
                     j.name,
-                    c.peak,
+                    fixed(c.peak, 6),
                     j.effort_unit,
-                    j.peak_effort.time,
+                    unsigned_zero(j.peak_effort.time),
                     c.limit,
-                    100.0 * c.margin
+                    fixed(100.0 * c.margin, 1)
                 ));
             }
             if let Some(c) = j.velocity_limit.filter(|c| !c.pass) {
                 let unit = if j.effort_unit == "N" { "m/s" } else { "rad/s" };
                 out.push(format!(
-                    "joint \"{}\": peak |velocity| {:.6} {unit} at t = {} s exceeds <limit velocity> {} (margin {:.1}%)",
+                    "joint \"{}\": peak |velocity| {} {unit} at t = {} s exceeds <limit velocity> {} (margin {}%)",
                     j.name,
-                    c.peak,
-                    j.peak_velocity.time,
+                    fixed(c.peak, 6),
+                    unsigned_zero(j.peak_velocity.time),
                     c.limit,
-                    100.0 * c.margin
+                    fixed(100.0 * c.margin, 1)
                 ));
             }
         }
         out
     }
 
-    /// The report as a table for a terminal.
+    /// The report as a table for a terminal: every column as wide as its widest entry, no
+    /// number printed as a negative zero.
     pub fn to_table(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(
             s,
             "sizing over the run (0 to {} s; effort = actuation along the joint axis, power = effort * velocity):",
-            self.duration
+            unsigned_zero(self.duration)
         );
-        let width = self
-            .joints
-            .iter()
-            .map(|j| j.name.len())
-            .max()
-            .unwrap_or(5)
-            .max(5);
-        let _ = writeln!(
-            s,
-            "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12} {:>12}  rating",
+        // The empty column before "rating" makes the two spaces in front of it.
+        let header = [
             "joint",
             "peak|effort|",
             "at t (s)",
@@ -199,64 +193,83 @@ impl Sizing {
             "energy J",
             "net work J",
             "bearing F N",
-            "bearing M Nm"
-        );
-        for j in &self.joints {
-            let verdict = if !j.has_rating() {
-                if j.kind == "fixed" {
-                    "-".to_string()
+            "bearing M Nm",
+            "",
+            "rating",
+        ];
+        let rows: Vec<[String; 12]> = self
+            .joints
+            .iter()
+            .map(|j| {
+                let verdict = if !j.has_rating() {
+                    if j.kind == "fixed" {
+                        "-".to_string()
+                    } else {
+                        "no <limit effort/velocity>".to_string()
+                    }
                 } else {
-                    "no <limit effort/velocity>".to_string()
-                }
-            } else {
-                [("effort", j.effort_limit), ("velocity", j.velocity_limit)]
-                    .into_iter()
-                    .filter_map(|(what, c)| {
-                        c.map(|c| {
-                            format!(
-                                "{what} {} {} ({:+.1}%)",
-                                if c.pass { "PASS" } else { "FAIL" },
-                                c.limit,
-                                100.0 * c.margin
-                            )
+                    [("effort", j.effort_limit), ("velocity", j.velocity_limit)]
+                        .into_iter()
+                        .filter_map(|(what, c)| {
+                            c.map(|c| {
+                                format!(
+                                    "{what} {} {} ({}%)",
+                                    if c.pass { "PASS" } else { "FAIL" },
+                                    c.limit,
+                                    percent(c.margin)
+                                )
+                            })
                         })
-                    })
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            if j.kind == "fixed" {
-                let _ = writeln!(
-                    s,
-                    "  {:<width$} {:>12} {:>9} {:>12} {:>12} {:>11} {:>11} {:>11} {:>12.6} {:>12.6}  {}",
-                    j.name,
-                    "-",
-                    "",
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    "-",
-                    j.peak_constraint_force.value,
-                    j.peak_constraint_moment.value,
-                    verdict
-                );
-            } else {
-                let _ = writeln!(
-                    s,
-                    "  {:<width$} {:>12.6} {:>9.4} {:>12.6} {:>12.6} {:>11.5} {:>11.5} {:>11.5} {:>12.6} {:>12.6}  {}",
-                    j.name,
-                    j.peak_effort.value,
-                    j.peak_effort.time,
-                    j.rms_effort,
-                    j.peak_velocity.value,
-                    j.peak_power.value,
-                    j.energy,
-                    j.net_work,
-                    j.peak_constraint_force.value,
-                    j.peak_constraint_moment.value,
-                    verdict
-                );
-            }
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                let bearing_f = fixed(j.peak_constraint_force.value, 6);
+                let bearing_m = fixed(j.peak_constraint_moment.value, 6);
+                let name = j.name.clone();
+                if j.kind == "fixed" {
+                    let dash = || "-".to_string();
+                    [
+                        name,
+                        dash(),
+                        String::new(),
+                        dash(),
+                        dash(),
+                        dash(),
+                        dash(),
+                        dash(),
+                        bearing_f,
+                        bearing_m,
+                        String::new(),
+                        verdict,
+                    ]
+                } else {
+                    [
+                        name,
+                        fixed(j.peak_effort.value, 6),
+                        fixed(j.peak_effort.time, 4),
+                        fixed(j.rms_effort, 6),
+                        fixed(j.peak_velocity.value, 6),
+                        fixed(j.peak_power.value, 5),
+                        fixed(j.energy, 5),
+                        fixed(j.net_work, 5),
+                        bearing_f,
+                        bearing_m,
+                        String::new(),
+                        verdict,
+                    ]
+                }
+            })
+            .collect();
+        let w = widths(
+            &header,
+            &[5, 12, 9, 12, 12, 11, 11, 11, 12, 12, 0, 0],
+            &rows,
+        );
+        let mut right = [true; 12];
+        (right[0], right[10], right[11]) = (false, false, false);
+        write_row(&mut s, &header, &w, &right);
+        for r in &rows {
+            write_row(&mut s, r, &w, &right);
         }
         let _ = writeln!(
             s,
@@ -269,12 +282,12 @@ impl Sizing {
         {
             let _ = writeln!(
                 s,
-                "  joint stop of {}: peak holding load {:.6} {} at t = {} s, impulse taken {:.6} {}*s (impacts included)",
+                "  joint stop of {}: peak holding load {} {} at t = {} s, impulse taken {} {}*s (impacts included)",
                 j.name,
-                j.peak_stop_load.value,
+                fixed(j.peak_stop_load.value, 6),
                 j.effort_unit,
-                j.peak_stop_load.time,
-                j.stop_impulse,
+                unsigned_zero(j.peak_stop_load.time),
+                fixed(j.stop_impulse, 6),
                 j.effort_unit
             );
         }
@@ -285,14 +298,25 @@ impl Sizing {
         {
             let _ = writeln!(
                 s,
-                "  impact at a stop through {}: up to {:.6} N*s of force and {:.6} N*m*s of moment, at t = {} s",
+                "  impact at a stop through {}: up to {} N*s of force and {} N*m*s of moment, at t = {} s",
                 j.name,
-                j.peak_impact_force.value,
-                j.peak_impact_moment.value,
-                j.peak_impact_force.time
+                fixed(j.peak_impact_force.value, 6),
+                fixed(j.peak_impact_moment.value, 6),
+                unsigned_zero(j.peak_impact_force.time)
             );
         }
         s
+    }
+}
+
+/// A margin as a percentage with one decimal and its sign ("+63.4", "-12.0"); "0.0", unsigned,
+/// where it rounds to zero.
+fn percent(margin: f64) -> String {
+    let p = fixed(100.0 * margin, 1);
+    if p.starts_with('-') || p.bytes().all(|b| b == b'0' || b == b'.') {
+        p
+    } else {
+        format!("+{p}")
     }
 }
 

@@ -32,7 +32,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::{InertiaPolicy, Model};
-use crate::report::{LogOptions, RunOptions, simulate_with};
+use crate::report::{LogOptions, RunOptions, fixed, simulate_with, unsigned_zero, widths};
 use crate::scenario::{Drive, Scenario};
 use crate::scenario_file::ScenarioFile;
 use crate::sizing::{JointSizing, Sizing};
@@ -671,6 +671,9 @@ impl Sweep {
                 path: d.join(format!("run_{index:04}.mcap")),
                 hz: None,
                 package_paths: Vec::new(),
+                meshes: true,
+                layout: false,
+                reaction_joint: None,
             }),
             ..Default::default()
         };
@@ -998,22 +1001,41 @@ impl SweepResult {
             self.failed()
         );
         let _ = writeln!(s, "worst case per joint over the sweep:");
-        for w in self.worst() {
-            let at: Vec<String> = self
-                .parameters
-                .iter()
-                .zip(&w.values)
-                .map(|(p, v)| format!("{p} = {}", short(*v)))
-                .collect();
-            let width = self.joints.iter().map(|j| j.len()).max().unwrap_or(5);
+        // Joint, quantity, value, run index and the run's parameter values; each column as wide
+        // as its widest entry, no negative zeros.
+        let rows: Vec<[String; 5]> = self
+            .worst()
+            .iter()
+            .map(|w| {
+                let at: Vec<String> = self
+                    .parameters
+                    .iter()
+                    .zip(&w.values)
+                    .map(|(p, v)| format!("{p} = {}", short(unsigned_zero(*v))))
+                    .collect();
+                [
+                    w.joint.clone(),
+                    w.quantity.to_string(),
+                    fixed(w.value, 6),
+                    w.index.to_string(),
+                    at.join(", "),
+                ]
+            })
+            .collect();
+        let w = widths(&["", "", "", "", ""], &[0, 24, 14, 0, 0], &rows);
+        for r in &rows {
             let _ = writeln!(
                 s,
-                "  {:<width$} {:<24} {:>14.6}  run {} ({})",
-                w.joint,
-                w.quantity,
-                w.value,
-                w.index,
-                at.join(", ")
+                "  {:<w0$} {:<w1$} {:>w2$}  run {:>w3$} ({})",
+                r[0],
+                r[1],
+                r[2],
+                r[3],
+                r[4],
+                w0 = w[0],
+                w1 = w[1],
+                w2 = w[2],
+                w3 = w[3]
             );
         }
         for r in self.rows.iter().filter(|r| r.status == RunStatus::Exceeded) {
@@ -1083,7 +1105,7 @@ impl SweepResult {
                         self.parameters[1..]
                             .iter()
                             .zip(key)
-                            .map(|(p, v)| format!("{p} = {v}"))
+                            .map(|(p, v)| format!("{p} = {}", unsigned_zero(*v)))
                             .collect::<Vec<_>>()
                             .join(", ")
                     },

@@ -43,10 +43,12 @@ fn tmp_path(name: &str) -> PathBuf {
     p
 }
 
-/// Removes a passing test's files, and the folder once it is empty.
+/// Removes a passing test's files (and the layouts written beside them), and the folder once
+/// it is empty.
 fn cleanup(paths: &[&Path]) {
     for p in paths {
         let _ = std::fs::remove_file(p);
+        let _ = std::fs::remove_file(kinetostat::layout::layout_path(p));
         if let Some(dir) = p.parent() {
             let _ = std::fs::remove_dir(dir);
         }
@@ -75,6 +77,9 @@ fn run_logged(
                 path: path.to_path_buf(),
                 hz,
                 package_paths: vec![],
+                meshes: true,
+                layout: true,
+                reaction_joint: None,
             }),
             interrupt,
             // Whatever else a run can do (off).
@@ -138,9 +143,9 @@ fn in_memory(model: &Model, sc: &Scenario) -> BTreeMap<u64, StepResult> {
 
 const JOINTS: [&str; 4] = ["weld", "joint_a", "joint_b", "joint_d"];
 
-/// Topics written once per logged step for the seed run (17 of them).
+/// Topics written once per logged step for the seed run (18 of them).
 fn per_step_topics() -> Vec<String> {
-    let mut t: Vec<String> = ["/tf", "/loads", "/joint_states"]
+    let mut t: Vec<String> = ["/tf", "/loads", "/labels", "/joint_states"]
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -161,6 +166,7 @@ fn channel_table() -> BTreeMap<String, (&'static str, &'static str, &'static str
     t.insert("/tf".into(), ("foxglove.FrameTransforms", pb, pb));
     t.insert("/robot".into(), ("foxglove.SceneUpdate", pb, pb));
     t.insert("/loads".into(), ("foxglove.SceneUpdate", pb, pb));
+    t.insert("/labels".into(), ("foxglove.SceneUpdate", pb, pb));
     t.insert("/joint_states".into(), ("jointstates.JointStates", pb, pb));
     for j in JOINTS {
         t.insert(format!("/wrench/{j}"), ("wrench.Wrench", pb, pb));
@@ -473,7 +479,7 @@ fn summary_statistics_and_indexes() {
         "statistics.channel_count"
     );
     assert_eq!(st.attachment_count, 1, "statistics.attachment_count");
-    assert_eq!(st.metadata_count, 2, "statistics.metadata_count");
+    assert_eq!(st.metadata_count, 3, "statistics.metadata_count");
     assert_eq!(
         st.chunk_count as usize,
         s.chunk_indexes.len(),
@@ -599,7 +605,7 @@ fn summary_statistics_and_indexes() {
     }
     assert_eq!(
         meta.keys().map(|k| k.as_str()).collect::<Vec<_>>(),
-        ["kinetostat", "scenario"],
+        ["display", "kinetostat", "scenario"],
         "metadata records"
     );
     let sc = &meta["scenario"];
@@ -770,7 +776,8 @@ fn layout_paths(layout: &serde_json::Value) -> (Paths, Paths) {
 }
 
 /// Splits a Foxglove message path `/topic.field.field` at the longest topic of the file it
-/// starts with; only plain field names are expected (no slices, filters or variables).
+/// starts with; the segments are plain field names, or a repeated field with an index
+/// (`joints[3]`); no slices, filters or variables.
 fn split_message_path<'p>(path: &'p str, topics: &BTreeSet<&str>) -> (&'p str, Vec<&'p str>) {
     let topic = topics
         .iter()
@@ -781,15 +788,25 @@ fn split_message_path<'p>(path: &'p str, topics: &BTreeSet<&str>) -> (&'p str, V
         .unwrap_or_else(|| panic!("layout path {path:?}: no topic of the log followed by '.'"));
     let fields: Vec<&str> = path[topic.len() + 1..].split('.').collect();
     for f in &fields {
+        let (name, index) = segment(f);
         assert!(
-            !f.is_empty()
-                && f.chars().next().unwrap().is_ascii_alphabetic()
-                && f.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'),
-            "layout path {path:?}: segment {f:?} is not a plain field name (this test resolves \
-             only those)"
+            !name.is_empty()
+                && name.chars().next().unwrap().is_ascii_alphabetic()
+                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                && (index.is_some() || !f.contains('[')),
+            "layout path {path:?}: segment {f:?} is not a field name or an indexed one (this \
+             test resolves only those)"
         );
     }
     (&path[..topic.len()], fields)
+}
+
+/// A path segment: the field name and, for `name[k]`, the index.
+fn segment(f: &str) -> (&str, Option<usize>) {
+    match f.split_once('[') {
+        Some((name, rest)) => (name, rest.strip_suffix(']').and_then(|k| k.parse().ok())),
+        None => (f, None),
+    }
 }
 
 fn is_numeric(k: &Kind) -> bool {
@@ -810,22 +827,16 @@ fn is_numeric(k: &Kind) -> bool {
     )
 }
 
-#[test]
-fn the_foxglove_layout_plots_fields_the_log_has() {
-    let layout_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("foxglove/kinetostat-layout.json");
-    let text = std::fs::read_to_string(&layout_file)
-        .unwrap_or_else(|e| panic!("cannot read {layout_file:?}: {e}"));
-    let layout: serde_json::Value =
-        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{layout_file:?} is not JSON: {e}"));
-    let (paths, panel_topics) = layout_paths(&layout);
-    assert!(!paths.is_empty(), "the layout has no plot paths");
+/// Checks a layout against a run file: every 3-D topic is in the file, and every plot path
+/// resolves in its channel's schema to a single number that every message of the topic has.
+fn check_layout(layout: &serde_json::Value, bytes: &[u8], what: &str) {
+    let (paths, panel_topics) = layout_paths(layout);
+    assert!(!paths.is_empty(), "{what}: the layout has no plot paths");
     assert!(
         !panel_topics.is_empty(),
-        "the layout's 3D panel shows no topics"
+        "{what}: the layout's 3D panel shows no topics"
     );
-
-    let (path, bytes, _) = seed_file("layout", None);
-    let s = summary(&bytes);
+    let s = summary(bytes);
     let descs = descriptors(&s);
     let channel_desc: BTreeMap<&str, &MessageDescriptor> = s
         .channels
@@ -836,10 +847,10 @@ fn the_foxglove_layout_plots_fields_the_log_has() {
     for (at, t) in &panel_topics {
         assert!(
             topics.contains(t.as_str()),
-            "layout {at}: topic {t:?} is not in the log (topics: {topics:?})"
+            "{what}: layout {at}: topic {t:?} is not in the log (topics: {topics:?})"
         );
     }
-    let msgs = messages(&bytes);
+    let msgs = messages(bytes);
     let by = by_topic(&msgs);
     let mut kinetostat_schemas = BTreeSet::new();
     let mut values_read = 0usize;
@@ -851,40 +862,57 @@ fn the_foxglove_layout_plots_fields_the_log_has() {
             kinetostat_schemas.insert(desc.full_name().to_string());
         }
         for (i, f) in fields.iter().enumerate() {
-            let fd = desc.get_field_by_name(f).unwrap_or_else(|| {
+            let (name, index) = segment(f);
+            let fd = desc.get_field_by_name(name).unwrap_or_else(|| {
                 panic!(
-                    "layout {at}: {p:?}: {} has no field {f:?} (it has {:?})",
+                    "{what}: layout {at}: {p:?}: {} has no field {name:?} (it has {:?})",
                     desc.full_name(),
                     desc.fields()
                         .map(|x| x.name().to_string())
                         .collect::<Vec<_>>()
                 )
             });
-            assert!(
-                !fd.is_list() && !fd.is_map(),
-                "layout {at}: {p:?}: {f:?} is repeated; a plot path needs a single value"
+            assert_eq!(
+                fd.is_list(),
+                index.is_some(),
+                "{what}: layout {at}: {p:?}: {f:?}: a repeated field needs an index, a single one none"
             );
+            assert!(!fd.is_map(), "{what}: layout {at}: {p:?}: {f:?} is a map");
             if i + 1 < fields.len() {
                 match fd.kind() {
                     Kind::Message(m) => desc = m,
-                    k => panic!("layout {at}: {p:?}: {f:?} is {k:?}, not a message"),
+                    k => panic!("{what}: layout {at}: {p:?}: {f:?} is {k:?}, not a message"),
                 }
             } else {
                 assert!(
-                    is_numeric(&fd.kind()),
-                    "layout {at}: {p:?}: {f:?} is {:?}, not a number to plot",
+                    is_numeric(&fd.kind()) && index.is_none(),
+                    "{what}: layout {at}: {p:?}: {f:?} is {:?}, not a number to plot",
                     fd.kind()
                 );
             }
         }
         // And in every message of that topic it reads as a finite double.
         let list = &by[topic];
-        assert!(!list.is_empty(), "layout {at}: {topic} has no messages");
+        assert!(
+            !list.is_empty(),
+            "{what}: layout {at}: {topic} has no messages"
+        );
         for m in list {
-            let mat = format!("layout {at}: {p:?} at {} ns", m.log_time);
+            let mat = format!("{what}: layout {at}: {p:?} at {} ns", m.log_time);
             let mut msg = decode_pb(channel_desc[topic], &m.data, &mat);
             for f in &fields[..fields.len() - 1] {
-                msg = msg_of(&msg, f, &mat);
+                msg = match segment(f) {
+                    (name, Some(k)) => {
+                        let list = list_of(&msg, name, &mat);
+                        let item = list
+                            .get(k)
+                            .unwrap_or_else(|| panic!("{mat}: {name} has {} items", list.len()));
+                        item.as_message()
+                            .unwrap_or_else(|| panic!("{mat}: {name}[{k}] is not a message"))
+                            .clone()
+                    }
+                    (name, None) => msg_of(&msg, name, &mat),
+                };
             }
             let x = f64_of(&msg, fields[fields.len() - 1], &mat);
             assert!(x.is_finite(), "{mat}: {x}");
@@ -892,12 +920,122 @@ fn the_foxglove_layout_plots_fields_the_log_has() {
         }
     }
     println!(
-        "layout: {} plot paths over the kinetostat schemas {kinetostat_schemas:?} resolve; \
+        "{what}: {} plot paths over the kinetostat schemas {kinetostat_schemas:?} resolve; \
          {values_read} values read; 3D topics {:?}",
         paths.len(),
         panel_topics.iter().map(|x| &x.1).collect::<Vec<_>>()
     );
+}
+
+/// The shipped seed layout against the seed run's file.
+#[test]
+fn the_foxglove_layout_plots_fields_the_log_has() {
+    let layout_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("foxglove/kinetostat-layout.json");
+    let text = std::fs::read_to_string(&layout_file)
+        .unwrap_or_else(|e| panic!("cannot read {layout_file:?}: {e}"));
+    let layout: serde_json::Value =
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{layout_file:?} is not JSON: {e}"));
+    let (path, bytes, _) = seed_file("layout", None);
+    check_layout(&layout, &bytes, "foxglove/kinetostat-layout.json");
     cleanup(&[&path]);
+}
+
+/// The seed's shipped layout is the one the code builds for the built-in run
+/// (`KINETOSTAT_BLESS=1` rewrites it).
+#[test]
+fn the_shipped_seed_layout_is_the_generated_one() {
+    let f = seed::scenario_file().expect("the built-in scenario reads");
+    let spec = kinetostat::layout::LayoutSpec {
+        model: &f.model,
+        scenario: &f.scenario,
+        bounds: kinetostat::layout::SceneBounds::of_run(&f.model, &f.scenario),
+        analytic: true,
+        lagrange: true,
+        reaction_joint: kinetostat::layout::default_reaction_joint(&f.model),
+    };
+    let want = serde_json::to_string_pretty(&kinetostat::layout::layout(&spec)).unwrap() + "\n";
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("foxglove/kinetostat-layout.json");
+    let got = std::fs::read_to_string(&file).unwrap_or_default();
+    if got != want {
+        if std::env::var_os("KINETOSTAT_BLESS").is_some() {
+            std::fs::write(&file, want).unwrap();
+            return;
+        }
+        panic!(
+            "foxglove/kinetostat-layout.json is not the generated seed layout; it should be:\n{want}"
+        );
+    }
+}
+
+/// Every run writes a layout built for its robot beside its file: for the seed, the UR5 and the
+/// branching tree arm, every path of it resolves in the file, every panel has a title, and the
+/// 3-D panel shows exactly the file's scene and transform topics.
+#[test]
+fn every_run_writes_a_layout_for_its_robot() {
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let cases: Vec<(&str, Model, Scenario)> = {
+        let (m, s) = seed_case(1e-3, 0.5);
+        let mut v = vec![("seed", m, s)];
+        for name in ["ur5.toml", "tree_arm.toml"] {
+            let f = kinetostat::scenario_file::ScenarioFile::read(&robots.join(name))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let mut sc = f.scenario;
+            sc.duration = 0.1;
+            v.push((name, f.model, sc));
+        }
+        v
+    };
+    for (name, model, sc) in cases {
+        let path = tmp_path(&format!("layout-{name}"));
+        run_logged(&model, &sc, &path, Some(100.0), None)
+            .unwrap_or_else(|e| panic!("{name}: the run failed: {e}"));
+        let layout_file = kinetostat::layout::layout_path(&path);
+        let text = std::fs::read_to_string(&layout_file)
+            .unwrap_or_else(|e| panic!("{name}: no layout {layout_file:?}: {e}"));
+        let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        check_layout(&layout, &bytes, name);
+        // Every panel has a title.
+        let panels = layout["configById"].as_object().expect("configById");
+        for (id, cfg) in panels {
+            let title = cfg["foxglovePanelTitle"].as_str().unwrap_or("");
+            assert!(
+                !title.is_empty(),
+                "{name}: panel {id} has no foxglovePanelTitle"
+            );
+        }
+        // Every moving joint has its effort plot, with the reference.
+        for j in model.joints.iter().filter(|j| j.kind.ndofs() > 0) {
+            let wanted = format!("/wrench/{}.actuation", j.name);
+            assert!(
+                text.contains(&format!("\"{wanted}\"")),
+                "{name}: no plot of {wanted}"
+            );
+        }
+        // The 3-D panel's topics: the file's SceneUpdate and FrameTransforms topics.
+        let s = summary(&bytes);
+        let mut scene_topics: Vec<&str> = s
+            .channels
+            .values()
+            .filter(|c| {
+                matches!(
+                    c.schema.as_ref().map(|x| x.name.as_str()),
+                    Some("foxglove.SceneUpdate" | "foxglove.FrameTransforms")
+                )
+            })
+            .map(|c| c.topic.as_str())
+            .collect();
+        scene_topics.sort();
+        let mut shown: Vec<&str> = layout["configById"]["3D!kinetostat"]["topics"]
+            .as_object()
+            .expect("the 3-D panel's topics")
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        shown.sort();
+        assert_eq!(shown, scene_topics, "{name}: the 3-D panel's topics");
+        cleanup(&[&path]);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1019,7 +1157,7 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     let times = decode_all(&bytes);
     let want: Vec<u64> = (0..=50u64).map(|k| k * 10_000_000).collect();
     check_counts(&times, &want, "100 Hz");
-    assert_eq!(log.messages, 51 * 17 + 2, "100 Hz: LogSummary.messages");
+    assert_eq!(log.messages, 51 * 18 + 2, "100 Hz: LogSummary.messages");
     println!(
         "100 Hz: {} per step channel, {} bytes",
         times["/tf"].len(),
@@ -1066,6 +1204,20 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     cleanup(&[&p1, &p2, &p3, &p4]);
 }
 
+/// The arrow scale (m/N) the file states in its `display` metadata.
+fn arrow_scale(bytes: &[u8]) -> f64 {
+    let s = summary(bytes);
+    let mi = s
+        .metadata_indexes
+        .iter()
+        .find(|m| m.name == "display")
+        .expect("a display metadata record");
+    let m = mcap::read::metadata(bytes, mi).expect("the display metadata reads");
+    m.metadata["arrow_scale_m_per_N"]
+        .parse()
+        .expect("arrow_scale_m_per_N is a number")
+}
+
 // ---------------------------------------------------------------------------------------------
 // 4. Values equal the in-memory run.
 // ---------------------------------------------------------------------------------------------
@@ -1087,6 +1239,7 @@ fn values_equal_the_in_memory_run() {
     let descs = descriptors(&summary(&bytes));
     let msgs = messages(&bytes);
     let topics = by_topic(&msgs);
+    let m_per_n = arrow_scale(&bytes);
     let mut checked = 0usize;
     let mut lagrange_max = (0.0f64, 0.0f64);
     for (k, m) in msgs.iter().enumerate() {
@@ -1167,7 +1320,7 @@ fn values_equal_the_in_memory_run() {
             let f = r.loads[0].force;
             let len = ar.shaft_length + ar.head_length;
             assert!(
-                (len - f.norm() * kinetostat::log::ARROW_M_PER_N).abs() < 1e-12,
+                (len - f.norm() * m_per_n).abs() < 1e-12,
                 "{at}: load arrow length {len} for |F| = {}",
                 f.norm()
             );
@@ -1195,7 +1348,7 @@ fn values_equal_the_in_memory_run() {
                 );
                 let len = ar.shaft_length + ar.head_length;
                 assert!(
-                    (len - w.force_world.norm() * kinetostat::log::ARROW_M_PER_N).abs() < 1e-12,
+                    (len - w.force_world.norm() * m_per_n).abs() < 1e-12,
                     "{at}: {name} reaction arrow length {len} for |F| = {}",
                     w.force_world.norm()
                 );
@@ -1207,6 +1360,29 @@ fn values_equal_the_in_memory_run() {
                     "{at}: {name} reaction arrow points along {dir:?}, not along its force"
                 );
             }
+        } else if topic == "/labels" {
+            // One label per arrow, in the same order: what it is and its magnitude.
+            let su = fm::SceneUpdate::decode(&m.data[..]).unwrap();
+            let texts: Vec<&str> = su.entities[0]
+                .texts
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect();
+            let mut want = vec![format!(
+                "load 1 on {} {:.2} N",
+                model.links[r.loads[0].link].name,
+                r.loads[0].force.norm()
+            )];
+            for (j, w) in r.wrenches.iter().enumerate() {
+                if w.force_world.norm() >= 1e-12 {
+                    want.push(format!(
+                        "{} {:.2} N",
+                        model.joints[j].name,
+                        w.force_world.norm()
+                    ));
+                }
+            }
+            assert_eq!(texts, want, "{at}: labels");
         } else if topic == "/joint_states" {
             let v = decode_pb(&descs[&m.channel.schema.as_ref().unwrap().id], &m.data, &at);
             let joints = list_of(&v, "joints", &at);
@@ -1332,7 +1508,7 @@ fn values_equal_the_in_memory_run() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 501 * 17, "per-step messages checked");
+    assert_eq!(checked, 501 * 18, "per-step messages checked");
 
     // The once-only channels.
     let desc = topics["/robot_description"][0];
@@ -1543,7 +1719,7 @@ fn a_run_failing_part_way_leaves_a_readable_file() {
     let st = s.stats.as_ref().expect("statistics");
     assert_eq!(
         st.message_count,
-        17 * delivered_expected as u64 + 2,
+        18 * delivered_expected as u64 + 2,
         "message count"
     );
     assert_eq!(
@@ -1552,7 +1728,7 @@ fn a_run_failing_part_way_leaves_a_readable_file() {
         "the last message is the last delivered step"
     );
     assert_eq!(s.attachment_indexes.len(), 1, "attachment");
-    assert_eq!(s.metadata_indexes.len(), 2, "metadata");
+    assert_eq!(s.metadata_indexes.len(), 3, "metadata");
     println!(
         "failed run: {err}; {} steps logged, {} messages, {} bytes",
         delivered_expected,
@@ -1582,7 +1758,7 @@ fn an_interrupted_run_leaves_a_readable_file() {
     assert_eq!(st.message_count, 2, "only /robot and /robot_description");
     assert_eq!(s.channels.len(), channel_table().len(), "channels");
     assert_eq!(s.attachment_indexes.len(), 1, "attachment");
-    assert_eq!(s.metadata_indexes.len(), 2, "metadata");
+    assert_eq!(s.metadata_indexes.len(), 3, "metadata");
     println!("interrupted run: {} bytes", bytes.len());
     cleanup(&[&path]);
 }

@@ -1523,3 +1523,490 @@ fn ratings_without_position_limits_and_dotted_joint_names() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 5. The terminal table: columns that fit any robot's joint names, and no negative zeros.
+
+fn ur10_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/corpus/example-robot-data/robots/ur_description/urdf/ur10_robot.urdf")
+}
+
+/// The UR10 held still (the scenario of `simulate ur10_robot.urdf`): many exact zeros, and
+/// joint names up to 30 characters (`wrist_3_link-tool0_fixed_joint`).
+fn ur10_held_still() -> RunReport {
+    let model = kinetostat::model::Model::from_urdf_file(ur10_path()).expect("the UR10 loads");
+    let sc = kinetostat::scenario_file::hold_still_scenario(&model, 1e-3, 0.01);
+    report::simulate(Arc::new(model), sc, &[]).expect("the UR10 runs")
+}
+
+/// The built-in scenario, as `kinetostat simulate` runs it, reported at `at` (its own report
+/// times if empty).
+fn seed_default(at: &[f64]) -> RunReport {
+    let f = seed::scenario_file().expect("the built-in scenario reads");
+    let at = if at.is_empty() { &f.report_times } else { at };
+    report::simulate(Arc::new(f.model), f.scenario, at).expect("the built-in scenario runs")
+}
+
+/// The negative zeros printed in `text`: a '-' that does not continue a word, a number or an
+/// exponent, followed by a number whose digits are all zero ("-0", "-0.000000", "-0.000e0",
+/// "-0.0" in JSON, "(-0.0%)").
+fn negative_zeros(text: &str) -> Vec<String> {
+    let b = text.as_bytes();
+    let mut found = Vec::new();
+    for i in (0..b.len()).filter(|&i| b[i] == b'-') {
+        if i > 0 && (b[i - 1].is_ascii_alphanumeric() || b"_.".contains(&b[i - 1])) {
+            continue;
+        }
+        let end = (i + 1..b.len())
+            .find(|&k| !(b[k].is_ascii_digit() || b[k] == b'.'))
+            .unwrap_or(b.len());
+        let mantissa = &b[i + 1..end];
+        if mantissa.iter().any(u8::is_ascii_digit) && mantissa.iter().all(|c| b"0.".contains(c)) {
+            let line_start = text[..i].rfind('\n').map_or(0, |k| k + 1);
+            let line_end = text[i..].find('\n').map_or(text.len(), |k| i + k);
+            found.push(text[line_start..line_end].to_string());
+        }
+    }
+    found
+}
+
+/// Every negative zero among the numbers of a JSON value, by path.
+fn json_negative_zeros(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Number(n)
+            if n.as_f64().is_some_and(|x| x == 0.0 && x.is_sign_negative()) =>
+        {
+            out.push(path.to_string());
+        }
+        serde_json::Value::Array(a) => {
+            for (k, x) in a.iter().enumerate() {
+                json_negative_zeros(x, &format!("{path}[{k}]"), out);
+            }
+        }
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                json_negative_zeros(x, &format!("{path}.{k}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Asserts that neither the table nor the JSON of `r` prints a negative zero.
+fn assert_no_negative_zero(what: &str, r: &RunReport) {
+    let table = r.to_table();
+    let bad = negative_zeros(&table);
+    assert!(
+        bad.is_empty(),
+        "{what}: negative zeros in the table:\n{}",
+        bad.join("\n")
+    );
+    let exceeded = r.sizing.exceeded().join("\n");
+    let bad = negative_zeros(&exceeded);
+    assert!(
+        bad.is_empty(),
+        "{what}: negative zeros in the ratings exceeded:\n{}",
+        bad.join("\n")
+    );
+    let json = serde_json::to_string_pretty(r).unwrap();
+    let bad = negative_zeros(&json);
+    assert!(
+        bad.is_empty(),
+        "{what}: negative zeros in the JSON:\n{}",
+        bad.join("\n")
+    );
+    let mut paths = Vec::new();
+    json_negative_zeros(&serde_json::from_str(&json).unwrap(), "", &mut paths);
+    assert!(
+        paths.is_empty(),
+        "{what}: negative zeros in the JSON at {paths:?}"
+    );
+}
+
+/// The character spans `[start, end)` of the space-separated tokens of `line`.
+fn token_spans(line: &str) -> Vec<(usize, usize)> {
+    let c: Vec<char> = line.chars().collect();
+    let mut spans = Vec::new();
+    let mut k = 0;
+    while k < c.len() {
+        if c[k] == ' ' {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k < c.len() && c[k] != ' ' {
+            k += 1;
+        }
+        spans.push((start, k));
+    }
+    spans
+}
+
+/// The character span of `label` in `header`.
+fn label_span(header: &str, label: &str) -> (usize, usize) {
+    let b = header
+        .find(label)
+        .unwrap_or_else(|| panic!("no {label:?} in the header\n{header}"));
+    let start = header[..b].chars().count();
+    (start, start + label.chars().count())
+}
+
+/// Where a column's cells line up: left-aligned cells start at a character offset,
+/// right-aligned ones end at one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Anchor {
+    Start(usize),
+    End(usize),
+}
+
+/// The columns that `row`'s cells fill: each token must sit flush with one column's anchor, the
+/// columns in order (an empty cell has no token).
+fn columns_filled(what: &str, row: &str, cols: &[Anchor]) -> Vec<usize> {
+    let mut filled = Vec::new();
+    let mut next = 0;
+    for (s, e) in token_spans(row) {
+        let k = (next..cols.len())
+            .find(|&k| cols[k] == Anchor::Start(s) || cols[k] == Anchor::End(e))
+            .unwrap_or_else(|| {
+                panic!(
+                    "{what}: the cell at characters {s}..{e} lines up with no column \
+                     ({cols:?}):\n{row}"
+                )
+            });
+        filled.push(k);
+        next = k + 1;
+    }
+    filled
+}
+
+/// The `n` lines after the first line that contains every one of `marks`, and that line.
+fn table_after<'a>(
+    lines: &[&'a str],
+    from: usize,
+    marks: &[&str],
+    n: usize,
+) -> (usize, &'a str, Vec<&'a str>) {
+    let h = (from..lines.len())
+        .find(|&k| marks.iter().all(|m| lines[k].contains(m)))
+        .unwrap_or_else(|| panic!("no header with {marks:?} after line {from}"));
+    assert!(
+        h + n < lines.len(),
+        "the table under {:?} is cut short",
+        lines[h]
+    );
+    (h, lines[h], lines[h + 1..=h + n].to_vec())
+}
+
+/// Checks that every joint table of `r.to_table()` lines up under its header, and that each
+/// joint's full name fits its column.
+fn assert_table_aligned(what: &str, r: &RunReport) {
+    let table = r.to_table();
+    let lines: Vec<&str> = table.lines().collect();
+    let longest = r
+        .times
+        .iter()
+        .flat_map(|t| &t.joints)
+        .map(|j| j.name.chars().count())
+        .max()
+        .unwrap();
+    let mut at = 0;
+    for tr in &r.times {
+        let n = tr.joints.len();
+        let names: Vec<&str> = tr.joints.iter().map(|j| j.name.as_str()).collect();
+        // The two efforts against the paper (the seed).
+        if tr.seed.is_some() {
+            let (h, header, rows) = table_after(&lines, at, &["control effort", "difference"], 2);
+            at = h;
+            let cols = [
+                Anchor::Start(label_span(header, "control effort").0),
+                Anchor::End(label_span(header, "simulated").1),
+                Anchor::End(label_span(header, "analytic").1),
+                Anchor::End(label_span(header, "difference").1),
+            ];
+            let efforts = ["M12 at A (N*m, about +X)", "F23 at B (N, along S3 = -X)"];
+            for (row, name) in rows.iter().zip(efforts) {
+                assert!(row.starts_with(&format!("  {name} ")), "{what}:\n{row}");
+                // The effort's name has spaces: one token for the check.
+                let row = row.replacen(name, &name.replace(' ', "_"), 1);
+                assert_eq!(
+                    columns_filled(what, &row, &cols),
+                    [0, 1, 2, 3],
+                    "{what}:\n{row}"
+                );
+            }
+        }
+        // Joint states.
+        let (h, header, rows) = table_after(&lines, at, &["joint", "type", "acceleration"], n);
+        at = h + n;
+        let labels = [
+            "joint",
+            "type",
+            "position",
+            "velocity",
+            "acceleration",
+            "actuation",
+        ];
+        let cols: Vec<Anchor> = labels
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let (s, e) = label_span(header, l);
+                if k < 2 {
+                    Anchor::Start(s)
+                } else {
+                    Anchor::End(e)
+                }
+            })
+            .collect();
+        let (Anchor::Start(c0), Anchor::Start(c1)) = (cols[0], cols[1]) else {
+            unreachable!()
+        };
+        assert!(
+            c1 > c0 + longest,
+            "{what}: the joint column is narrower than the longest name:\n{header}"
+        );
+        for (row, name) in rows.iter().zip(&names) {
+            assert_eq!(
+                columns_filled(what, row, &cols),
+                [0, 1, 2, 3, 4, 5],
+                "{what}:\n{header}\n{row}"
+            );
+            assert_eq!(
+                row.split_whitespace().next(),
+                Some(*name),
+                "{what}: the full name:\n{row}"
+            );
+        }
+        // Reaction wrenches: joint, axes, then three force and three torque columns, each group
+        // ending where its label ends.
+        let rows_per_joint: usize = tr
+            .joints
+            .iter()
+            .map(|j| if j.analytic.is_some() { 3 } else { 2 })
+            .sum();
+        let (h, header, rows) = table_after(
+            &lines,
+            at,
+            &["joint", "axes", "force (N): x y z"],
+            rows_per_joint,
+        );
+        at = h + rows_per_joint;
+        let first = token_spans(rows[0]);
+        assert_eq!(
+            first.len(),
+            8,
+            "{what}: a wrench row has a name, axes and six numbers:\n{}",
+            rows[0]
+        );
+        let f_end = label_span(header, "force (N): x y z").1;
+        let t_end = label_span(header, "torque (N*m): x y z").1;
+        let cols = [
+            Anchor::Start(label_span(header, "joint").0),
+            Anchor::Start(label_span(header, "axes").0),
+            Anchor::End(first[2].1),
+            Anchor::End(first[3].1),
+            Anchor::End(f_end),
+            Anchor::End(first[5].1),
+            Anchor::End(first[6].1),
+            Anchor::End(t_end),
+        ];
+        let (Anchor::Start(c0), Anchor::Start(c1)) = (cols[0], cols[1]) else {
+            unreachable!()
+        };
+        assert!(
+            c1 > c0 + longest,
+            "{what}: the joint column is narrower than the longest name:\n{header}"
+        );
+        let mut k = 0;
+        for (j, joint) in tr.joints.iter().enumerate() {
+            let axes: &[&str] = if joint.analytic.is_some() {
+                &["joint", "world", "ref"]
+            } else {
+                &["joint", "world"]
+            };
+            for (m, axis) in axes.iter().enumerate() {
+                let row = rows[k];
+                k += 1;
+                let filled = columns_filled(what, row, &cols);
+                let want: Vec<usize> = if m == 0 {
+                    (0..8).collect()
+                } else {
+                    (1..8).collect()
+                };
+                assert_eq!(filled, want, "{what}:\n{header}\n{row}");
+                let tokens: Vec<&str> = row.split_whitespace().collect();
+                let expect_first = if m == 0 { names[j] } else { axis };
+                assert_eq!(tokens[0], expect_first, "{what}:\n{row}");
+            }
+        }
+    }
+    // Largest errors: no header; the labels and numbers line up from row to row.
+    if let Some(errs) = &r.max_error {
+        let first = lines
+            .iter()
+            .position(|l| {
+                l.starts_with(&format!("  {} ", errs[0].name)) && l.contains(" actuation ")
+            })
+            .expect("the error rows");
+        let rows = &lines[first..first + errs.len()];
+        let spans: Vec<Vec<(usize, usize)>> = rows.iter().map(|r| token_spans(r)).collect();
+        for (row, (sp, e)) in rows.iter().zip(spans.iter().zip(errs)) {
+            assert!(row.starts_with(&format!("  {} ", e.name)), "{row}");
+            assert_eq!(row.split_whitespace().nth(1), Some("actuation"), "{row}");
+            for (k, s) in sp.iter().enumerate() {
+                // Labels (and the name) start together, numbers end together.
+                let other = spans.iter().find(|o| o.len() > k).map(|o| o[k]).unwrap();
+                if k % 2 == 0 && k > 0 {
+                    assert_eq!(
+                        s.1, other.1,
+                        "{what}: error rows misaligned:\n{}\n{row}",
+                        rows[0]
+                    );
+                } else {
+                    assert_eq!(
+                        s.0, other.0,
+                        "{what}: error rows misaligned:\n{}\n{row}",
+                        rows[0]
+                    );
+                }
+            }
+        }
+    }
+    // Sizing: the rating is free text from its label on.
+    let n = r.sizing.joints.len();
+    let (_, header, rows) = table_after(&lines, 0, &["peak|effort|", "bearing M Nm", "rating"], n);
+    let labels = [
+        "joint",
+        "peak|effort|",
+        "at t (s)",
+        "RMS effort",
+        "peak|vel|",
+        "peak|P| W",
+        "energy J",
+        "net work J",
+        "bearing F N",
+        "bearing M Nm",
+    ];
+    let cols: Vec<Anchor> = labels
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let (s, e) = label_span(header, l);
+            if k == 0 {
+                Anchor::Start(s)
+            } else {
+                Anchor::End(e)
+            }
+        })
+        .collect();
+    let rating = label_span(header, "rating").0;
+    assert!(rating > label_span(header, "joint").0 + longest);
+    for (row, j) in rows.iter().zip(&r.sizing.joints) {
+        let c: Vec<char> = row.chars().collect();
+        assert!(
+            c.len() > rating && c[rating - 1] == ' ' && c[rating] != ' ',
+            "{what}: the rating starts under its label:\n{header}\n{row}"
+        );
+        let cells: String = c[..rating].iter().collect();
+        let filled = columns_filled(what, &cells, &cols);
+        let want: Vec<usize> = if j.kind == "fixed" {
+            [0, 1, 3, 4, 5, 6, 7, 8, 9].to_vec()
+        } else {
+            (0..10).collect()
+        };
+        assert_eq!(filled, want, "{what}:\n{header}\n{row}");
+        assert_eq!(row.split_whitespace().next(), Some(j.name.as_str()));
+    }
+}
+
+#[test]
+fn the_negative_zero_scan_finds_what_it_should() {
+    for bad in [
+        "a -0.000000 b",
+        "-0.000e0",
+        "x = -0\n",
+        "[-0.0, 1]",
+        "(-0.0%)",
+        "  -0.",
+    ] {
+        assert_eq!(negative_zeros(bad).len(), 1, "{bad:?}");
+    }
+    for good in [
+        "0.000000",
+        "-0.000001",
+        "-1e-7",
+        "1e-0",
+        "base_link-0",
+        "x-0.0",
+        "t - 0.5",
+        "--at",
+    ] {
+        assert!(negative_zeros(good).is_empty(), "{good:?}");
+    }
+    // The formatting helpers themselves.
+    use kinetostat::report::{fixed, sci};
+    assert_eq!(fixed(-0.0, 6), "0.000000");
+    assert_eq!(fixed(-4e-7, 6), "0.000000");
+    assert_eq!(fixed(-6e-7, 6), "-0.000001");
+    assert_eq!(fixed(-0.0, 0), "0");
+    assert_eq!(sci(-0.0, 3), "0.000e0");
+    assert_eq!(sci(-1e-300, 2), "-1.00e-300");
+    assert_eq!(fixed(f64::NEG_INFINITY, 2), "-inf");
+}
+
+#[test]
+fn the_ur10_table_lines_up_under_its_headers() {
+    let r = ur10_held_still();
+    assert_eq!(
+        r.times[0].joints.iter().map(|j| j.name.len()).max(),
+        Some("wrist_3_link-tool0_fixed_joint".len())
+    );
+    assert_table_aligned("UR10 held still", &r);
+    // The seed too: its own efforts table, the analytic rows, and short names.
+    assert_table_aligned("seed", &seed_default(&[]));
+    assert_table_aligned("seed at three times", &seed_default(&[0.0, 0.25, 0.5]));
+}
+
+#[test]
+fn no_report_prints_a_negative_zero() {
+    let ur10 = ur10_held_still();
+    // The run has exact zeros that are negative in memory; the report prints none of them.
+    assert_no_negative_zero("UR10 held still", &ur10);
+    assert_no_negative_zero("seed", &seed_default(&[]));
+    assert_no_negative_zero("seed at three times", &seed_default(&[0.0, 0.25, 0.5]));
+    // A negative zero anywhere in the report, nested deep or not, serializes as 0.0.
+    let mut r = ur10;
+    r.dt = -0.0;
+    r.times[0].joints[1].force[2] = -0.0;
+    r.times[0].joints[1].position = -0.0;
+    r.sizing.joints[0].net_work = -0.0;
+    r.sizing.joints[1].peak_effort.time = -0.0;
+    if let Some(e) = r.max_error.as_mut() {
+        e[0].position = Some(-0.0);
+    }
+    assert_no_negative_zero("negative zeros set by hand", &r);
+    // And through the CLI, table and JSON.
+    let tmp = TempDir::new("negzero");
+    let urdf = ur10_path().display().to_string();
+    for json in [false, true] {
+        let mut args = vec!["simulate", urdf.as_str(), "--no-log", "--quiet"];
+        if json {
+            args.push("--json");
+        }
+        let out = cli(tmp.path(), &args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.contains("wrist_3_link-tool0_fixed_joint"), "{text}");
+        let bad = negative_zeros(&text);
+        assert!(
+            bad.is_empty(),
+            "kinetostat simulate (json: {json}):\n{}",
+            bad.join("\n")
+        );
+    }
+}
