@@ -6,7 +6,8 @@
 //! | --- | --- | --- | --- |
 //! | `/tf` | protobuf | `foxglove.FrameTransforms` | world → every link frame, frame ids = URDF link names |
 //! | `/robot` | protobuf | `foxglove.SceneUpdate` | every link's visual geometry, once, kept forever |
-//! | `/loads` | protobuf | `foxglove.SceneUpdate` | arrows: external forces (red) and joint reaction forces |
+//! | `/loads` | protobuf | `foxglove.SceneUpdate` | arrows: external forces (red) and joint reaction forces, scaled to the robot ([`crate::layout::ArrowScale`], stated in the `display` metadata) |
+//! | `/labels` | protobuf | `foxglove.SceneUpdate` | one text per arrow: what it is and its magnitude |
 //! | `/joint_states` | protobuf | `jointstates.JointStates` | per joint: name, position, velocity, acceleration, effort |
 //! | `/wrench/<joint>` | protobuf | `wrench.Wrench` | the reaction wrench, joint and world axes, actuation, joint-stop (`limit`) and constraint parts |
 //! | `/analytic/<joint>`, `/error/<joint>` | protobuf | `wrench.Wrench` | the reference wrench (the seed's closed form, else recursive Newton–Euler on the reference motion) and simulated − reference |
@@ -19,8 +20,9 @@
 //! derive from the structs below ([`Wrench`], [`JointStates`], [`Efforts`],
 //! [`RobotDescription`]): compact to write and read by Foxglove's Plot panel like any other.
 //!
-//! The URDF file is also attached, and metadata records hold the scenario and the program
-//! version with the wrench convention. Chunks are zstd-compressed; the summary section carries
+//! The URDF file is also attached, and metadata records hold the scenario, the program version
+//! with the wrench convention, and how the scene is drawn (`display`). A layout built for the
+//! run's robot is written beside the file ([`crate::layout`]). Chunks are zstd-compressed; the summary section carries
 //! schema, channel, statistics, chunk, attachment and metadata indexes, so Foxglove can seek.
 //! Nothing in the file depends on the wall clock: the same inputs give the same bytes.
 
@@ -263,14 +265,16 @@ pub struct LogSetup<'a> {
     ///
     /// Each distinct file is read once ([`crate::meshes::MeshStore`]); each link using it
     /// carries the bytes in its own entity (Foxglove has no way to share them), and the zstd
-    /// chunk compression stores the repeat about once, for meshes that are not too large.
-    /// Measured (tests/meshes.rs: two links held still for two steps, a 100 084 B binary STL of
-    /// pseudo-random triangles, which zstd shrinks only to 67 %): 14 358 B without the mesh,
-    /// 81 200 B with it on one link, 81 354 B on both (the second use adds 154 B, 0.15 % of the
-    /// mesh). Level 1's match finder loses repeats further back than about 150 KB of such data
-    /// (about 400 KB of a smooth surface mesh, which compresses 5×); beyond that each use costs
-    /// the mesh's compressed size again (a 1 MB random STL: 679 863 B once, 1 344 277 B twice;
-    /// a 980 KB surface mesh: 181 331 B once, 347 322 B twice).
+    /// chunk compression (zstd level 3, a 2 MiB window) stores the repeat about once for
+    /// meshes up to about 1.5 MB. Measured (tests/meshes.rs: two links held still, a 100 084 B
+    /// binary STL of pseudo-random triangles, which zstd barely compresses): the second use
+    /// adds 0.15 % of the mesh at level 1 already. With the file's level 3 (`simulate` of a
+    /// two-link robot, random binary STLs): 1 000 084 B used once gives a 1 017 456 B file,
+    /// used twice 1 017 425 B; 2 000 084 B: 2 017 219 B once, 2 346 793 B twice (the second
+    /// use costs 16 %); 3 000 084 B: 3 017 262 B once, 6 017 654 B twice (the window is
+    /// passed). Level 1 lost the repeat beyond about 150 kB; level 3 costs no measurable wall
+    /// time on the seed run logged at every step (0.27–0.34 s either way: the writer thread
+    /// compresses beside the simulation).
     pub meshes: bool,
     /// Write a layout for the run beside the file (`run.mcap` → `run.layout.json`).
     pub layout: bool,
@@ -337,7 +341,7 @@ impl LogWriter {
             .map_err(|e| log_error(&path, format!("cannot create the file: {e}")))?;
         let options = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
-            .compression_level(1)
+            .compression_level(3)
             .compression_threads(0)
             .chunk_size(Some(1 << 20))
             .profile("")

@@ -474,20 +474,10 @@ pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
         joint_lines: HashMap::new(),
     };
     pass.element(&root, &mut Vec::new())?;
-    // One warning per kind of element left out, naming where the first ones are; they come
-    // after the loader's other warnings, being the least of them.
-    for (tag, at) in std::mem::take(&mut pass.skipped.by_tag) {
-        let unused = matches!(
-            tag.as_str(),
-            "gazebo" | "transmission" | "ros2_control" | "sensor" | "self_collision_checking"
-        );
-        let why = if tag.starts_with("xacro:") {
-            "xacro macros are not URDF: run xacro on the file first".to_string()
-        } else if unused {
-            "kinetostat's dynamics do not use them".to_string()
-        } else {
-            "not a URDF element where it stands".to_string()
-        };
+    // What was left out, naming where the first ones are; these warnings come after the
+    // loader's other warnings, being the least of them. ROS's own extensions (simulator,
+    // controller and sensor settings) share one warning; anything else gets one per tag.
+    let describe_group = |tag: &str, at: &[(u64, String)]| {
         let first: Vec<String> = at.iter().take(3).map(|(l, _)| l.to_string()).collect();
         let lines = if at.len() > 3 {
             format!("lines {}, …", first.join(", "))
@@ -496,17 +486,49 @@ pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
         } else {
             format!("line {}", first[0])
         };
-        let count = if at.len() == 1 {
-            format!("<{tag}>")
+        if at.len() == 1 {
+            format!("<{tag}> ({lines})")
         } else {
-            format!("{} <{tag}> elements", at.len())
+            format!("{} <{tag}> elements ({lines})", at.len())
+        }
+    };
+    let mut extensions: Vec<(String, Vec<(u64, String)>)> = Vec::new();
+    for (tag, at) in std::mem::take(&mut pass.skipped.by_tag) {
+        let extension = matches!(
+            tag.as_str(),
+            "gazebo" | "transmission" | "ros2_control" | "sensor" | "self_collision_checking"
+        );
+        if extension {
+            extensions.push((tag, at));
+            continue;
+        }
+        let why = if tag.starts_with("xacro:") {
+            "xacro macros are not URDF: run xacro on the file first"
+        } else {
+            "not a URDF element where it stands"
         };
         pass.warnings.push(Warning {
             kind: WarningKind::SkippedElement,
             source: src.to_string(),
             element: at[0].1.clone(),
             line: Some(at[0].0),
-            message: format!("skipped {count} ({lines}): {why}"),
+            message: format!("skipped {}: {why}", describe_group(&tag, &at)),
+        });
+    }
+    if let Some(first) = extensions.iter().map(|(_, at)| &at[0]).min_by_key(|x| x.0) {
+        let parts: Vec<String> = extensions
+            .iter()
+            .map(|(tag, at)| describe_group(tag, at))
+            .collect();
+        pass.warnings.push(Warning {
+            kind: WarningKind::SkippedElement,
+            source: src.to_string(),
+            element: first.1.clone(),
+            line: Some(first.0),
+            message: format!(
+                "skipped {}: ROS simulator and controller settings, which kinetostat's dynamics do not use",
+                parts.join(", ")
+            ),
         });
     }
     Ok(Prepared {

@@ -464,7 +464,7 @@ fn a_shared_mesh_is_read_once_and_stored_about_once() {
     );
     println!("{msg}");
     // The first use costs about the mesh (random floats barely compress); the second, within
-    // zstd's window (512 KiB at the file's level 1), is a back-reference of a few bytes per
+    // zstd's window (2 MiB at the file's level 3), is a back-reference of a few bytes per
     // 128 KiB block: well under a tenth of the mesh.
     assert!(first > 0.5 * mesh_len, "{msg}");
     assert!(second < 0.1 * mesh_len, "{msg}");

@@ -987,12 +987,13 @@ fn empty_texture_is_ignored_with_a_warning() {
 /// skipped.urdf: `<xacro:include>` at line 8 (namespace declared on `<robot>`); `<gazebo>` at
 /// lines 10, 20, 34, 35 (the children of the first one are skipped with it, not counted); an
 /// unknown `<sensor_mount>` at line 27 in the link "arm" (line 21); a `<transmission>` at line
-/// 29 (holding a `<joint>` of its own, not a URDF joint). One warning per tag, after the
-/// loader's others (here there are none). The arm: `τ = −g`.
+/// 29 (holding a `<joint>` of its own, not a URDF joint). One warning per unknown tag, and
+/// one for ROS's extensions (`<gazebo>`, `<transmission>`) together, at the first of them;
+/// after the loader's others (here there are none). The arm: `τ = −g`.
 #[test]
 fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
     let model = load("skipped.urdf", InertiaPolicy::Warn);
-    assert_eq!(model.warnings.len(), 4, "{}", listing(&model.warnings));
+    assert_eq!(model.warnings.len(), 3, "{}", listing(&model.warnings));
     let find = |tag: &str| {
         model
             .warnings
@@ -1005,7 +1006,11 @@ fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
         WarningKind::SkippedElement,
         "robot \"skipped\"",
         Some(10),
-        &["skipped 4 <gazebo> elements (lines 10, 20, 34, …)"],
+        &[
+            "skipped 4 <gazebo> elements (lines 10, 20, 34, …)",
+            "<transmission> (line 29)",
+            "ROS simulator and controller settings",
+        ],
     );
     check_warning(
         find("xacro:include"),
@@ -1013,13 +1018,6 @@ fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
         "robot \"skipped\"",
         Some(8),
         &["skipped <xacro:include> (line 8)", "xacro"],
-    );
-    check_warning(
-        find("transmission"),
-        WarningKind::SkippedElement,
-        "robot \"skipped\"",
-        Some(29),
-        &["skipped <transmission> (line 29)"],
     );
     check_warning(
         find("sensor_mount"),
@@ -1056,7 +1054,7 @@ fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
     // Skipped elements come after the inertia warnings (the command line shows the first ten).
     let text = read_fixture("skipped.urdf").replace(r#"izz="0.05""#, r#"izz="0.5""#);
     let m = Model::from_urdf_str(&text, "skipped").unwrap();
-    assert_eq!(m.warnings.len(), 5, "{}", listing(&m.warnings));
+    assert_eq!(m.warnings.len(), 4, "{}", listing(&m.warnings));
     assert_eq!(m.warnings[0].kind, WarningKind::NonphysicalInertia);
     assert_eq!(m.warnings[0].line, Some(21));
     assert!(
