@@ -3,7 +3,7 @@
 //! end to end (model, simulation, log file). All measured in one run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinetostat::report::{LogOptions, RunOptions, simulate_with};
+use kinetostat::run::{LogOptions, RunOptions, simulate_with};
 use kinetostat::seed;
 use std::path::PathBuf;
 use std::sync::Arc;

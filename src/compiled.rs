@@ -19,8 +19,149 @@ enum Instr {
     Mul,
     Div,
     Pow,
-    Func(fn(f64) -> f64),
+    Func(F1),
     Func2(fn(f64, f64) -> f64),
+}
+
+/// A function of one argument, with its first and second derivatives for [`Compiled::eval_jet`]
+/// (`None` where a derivative is not defined by a rule here: `eval_jet` then gives up).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum F1 {
+    Abs,
+    Signum,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Asinh,
+    Acosh,
+    Atanh,
+    Floor,
+    Round,
+    Ceil,
+    Trunc,
+    Fract,
+    Exp,
+    Sqrt,
+    Cbrt,
+    Ln,
+    Log2,
+    Log10,
+}
+
+impl F1 {
+    #[inline]
+    fn value(self, x: f64) -> f64 {
+        match self {
+            F1::Abs => x.abs(),
+            F1::Signum => x.signum(),
+            F1::Sin => x.sin(),
+            F1::Cos => x.cos(),
+            F1::Tan => x.tan(),
+            F1::Asin => x.asin(),
+            F1::Acos => x.acos(),
+            F1::Atan => x.atan(),
+            F1::Sinh => x.sinh(),
+            F1::Cosh => x.cosh(),
+            F1::Tanh => x.tanh(),
+            F1::Asinh => x.asinh(),
+            F1::Acosh => x.acosh(),
+            F1::Atanh => x.atanh(),
+            F1::Floor => x.floor(),
+            F1::Round => x.round(),
+            F1::Ceil => x.ceil(),
+            F1::Trunc => x.trunc(),
+            F1::Fract => x.fract(),
+            F1::Exp => x.exp(),
+            F1::Sqrt => x.sqrt(),
+            F1::Cbrt => x.cbrt(),
+            F1::Ln => x.ln(),
+            F1::Log2 => x.log2(),
+            F1::Log10 => x.log10(),
+        }
+    }
+
+    /// (g(x), g'(x), g''(x)).
+    #[inline]
+    fn jet(self, x: f64) -> (f64, f64, f64) {
+        match self {
+            F1::Sin => {
+                let (s, c) = x.sin_cos();
+                (s, c, -s)
+            }
+            F1::Cos => {
+                let (s, c) = x.sin_cos();
+                (c, -s, -c)
+            }
+            F1::Tan => {
+                let t = x.tan();
+                let d = 1.0 + t * t;
+                (t, d, 2.0 * t * d)
+            }
+            F1::Exp => {
+                let e = x.exp();
+                (e, e, e)
+            }
+            F1::Sqrt => {
+                let r = x.sqrt();
+                (r, 0.5 / r, -0.25 / (r * x))
+            }
+            F1::Cbrt => {
+                let r = x.cbrt();
+                (r, 1.0 / (3.0 * r * r), -2.0 / (9.0 * r * r * x))
+            }
+            F1::Ln => (x.ln(), 1.0 / x, -1.0 / (x * x)),
+            F1::Log2 => {
+                let k = std::f64::consts::LN_2;
+                (x.log2(), 1.0 / (x * k), -1.0 / (x * x * k))
+            }
+            F1::Log10 => {
+                let k = std::f64::consts::LN_10;
+                (x.log10(), 1.0 / (x * k), -1.0 / (x * x * k))
+            }
+            F1::Sinh => (x.sinh(), x.cosh(), x.sinh()),
+            F1::Cosh => (x.cosh(), x.sinh(), x.cosh()),
+            F1::Tanh => {
+                let t = x.tanh();
+                let d = 1.0 - t * t;
+                (t, d, -2.0 * t * d)
+            }
+            F1::Asin => {
+                let d = 1.0 / (1.0 - x * x).sqrt();
+                (x.asin(), d, x * d * d * d)
+            }
+            F1::Acos => {
+                let d = 1.0 / (1.0 - x * x).sqrt();
+                (x.acos(), -d, -x * d * d * d)
+            }
+            F1::Atan => {
+                let d = 1.0 / (1.0 + x * x);
+                (x.atan(), d, -2.0 * x * d * d)
+            }
+            F1::Asinh => {
+                let d = 1.0 / (x * x + 1.0).sqrt();
+                (x.asinh(), d, -x * d * d * d)
+            }
+            F1::Acosh => {
+                let d = 1.0 / (x * x - 1.0).sqrt();
+                (x.acosh(), d, -x * d * d * d)
+            }
+            F1::Atanh => {
+                let d = 1.0 / (1.0 - x * x);
+                (x.atanh(), d, 2.0 * x * d * d)
+            }
+            // Piecewise constant or linear: the derivatives where they exist (one-sided at a
+            // kink, as exmex's own rules give them).
+            F1::Abs => (x.abs(), x.signum(), 0.0),
+            F1::Signum | F1::Floor | F1::Round | F1::Ceil | F1::Trunc => (self.value(x), 0.0, 0.0),
+            F1::Fract => (x.fract(), 1.0, 0.0),
+        }
+    }
 }
 
 /// A postfix program for an expression of one variable.
@@ -31,34 +172,33 @@ pub(crate) struct Compiled {
 
 const STACK: usize = 32;
 
-fn function(name: &str) -> Option<fn(f64) -> f64> {
+fn function(name: &str) -> Option<F1> {
     Some(match name {
-        "abs" => f64::abs,
-        "signum" => f64::signum,
-        "sin" => f64::sin,
-        "cos" => f64::cos,
-        "tan" => f64::tan,
-        "asin" => f64::asin,
-        "acos" => f64::acos,
-        "atan" => f64::atan,
-        "sinh" => f64::sinh,
-        "cosh" => f64::cosh,
-        "tanh" => f64::tanh,
-        "asinh" => f64::asinh,
-        "acosh" => f64::acosh,
-        "atanh" => f64::atanh,
-        "floor" => f64::floor,
-        "round" => f64::round,
-        "ceil" => f64::ceil,
-        "trunc" => f64::trunc,
-        "fract" => f64::fract,
-        "exp" => f64::exp,
-        "sqrt" => f64::sqrt,
-        "cbrt" => f64::cbrt,
-        "ln" => f64::ln,
-        "log" => f64::ln,
-        "log2" => f64::log2,
-        "log10" => f64::log10,
+        "abs" => F1::Abs,
+        "signum" => F1::Signum,
+        "sin" => F1::Sin,
+        "cos" => F1::Cos,
+        "tan" => F1::Tan,
+        "asin" => F1::Asin,
+        "acos" => F1::Acos,
+        "atan" => F1::Atan,
+        "sinh" => F1::Sinh,
+        "cosh" => F1::Cosh,
+        "tanh" => F1::Tanh,
+        "asinh" => F1::Asinh,
+        "acosh" => F1::Acosh,
+        "atanh" => F1::Atanh,
+        "floor" => F1::Floor,
+        "round" => F1::Round,
+        "ceil" => F1::Ceil,
+        "trunc" => F1::Trunc,
+        "fract" => F1::Fract,
+        "exp" => F1::Exp,
+        "sqrt" => F1::Sqrt,
+        "cbrt" => F1::Cbrt,
+        "ln" | "log" => F1::Ln,
+        "log2" => F1::Log2,
+        "log10" => F1::Log10,
         _ => return None,
     })
 }
@@ -309,7 +449,7 @@ impl Compiled {
                     n += 1;
                 }
                 Instr::Neg => st[n - 1] = -st[n - 1],
-                Instr::Func(f) => st[n - 1] = f(st[n - 1]),
+                Instr::Func(f) => st[n - 1] = f.value(st[n - 1]),
                 op => {
                     let b = st[n - 1];
                     let a = st[n - 2];
@@ -335,6 +475,102 @@ impl Compiled {
             }
         }
         st[0]
+    }
+
+    /// The expression's value and its first two derivatives at `x`, in one pass over the
+    /// program (forward-mode differentiation with second-order jets): the chain rule applied
+    /// numerically, which is exact to rounding like the symbolic derivatives and costs one
+    /// evaluation of each function instead of three larger expressions. `None` if the program
+    /// has an operation without a jet rule here (a two-argument function).
+    pub(crate) fn eval_jet(&self, x: f64) -> Option<[f64; 3]> {
+        let mut st = [[0.0f64; 3]; STACK];
+        let mut n = 0usize;
+        for ins in &self.code {
+            match *ins {
+                Instr::Num(v) => {
+                    st[n] = [v, 0.0, 0.0];
+                    n += 1;
+                }
+                Instr::Var => {
+                    st[n] = [x, 1.0, 0.0];
+                    n += 1;
+                }
+                Instr::Neg => st[n - 1] = [-st[n - 1][0], -st[n - 1][1], -st[n - 1][2]],
+                Instr::Func(f) => {
+                    let [a, a1, a2] = st[n - 1];
+                    let (g, g1, g2) = f.jet(a);
+                    st[n - 1] = [g, g1 * a1, g2 * a1 * a1 + g1 * a2];
+                }
+                Instr::Func2(_) => return None,
+                op => {
+                    let [b, b1, b2] = st[n - 1];
+                    let [a, a1, a2] = st[n - 2];
+                    n -= 1;
+                    st[n - 1] = match op {
+                        Instr::Add => [a + b, a1 + b1, a2 + b2],
+                        Instr::Sub => [a - b, a1 - b1, a2 - b2],
+                        Instr::Mul => [a * b, a1 * b + a * b1, a2 * b + 2.0 * a1 * b1 + a * b2],
+                        Instr::Div => {
+                            let q = a / b;
+                            let q1 = (a1 - q * b1) / b;
+                            [q, q1, (a2 - 2.0 * q1 * b1 - q * b2) / b]
+                        }
+                        Instr::Pow if b1 == 0.0 && b2 == 0.0 => {
+                            // A constant exponent: f = aᵇ, f' = b aᵇ⁻¹ a', f'' = b(b−1) aᵇ⁻² a'² + b aᵇ⁻¹ a''.
+                            let p = |e: f64| {
+                                if e == 0.0 {
+                                    1.0
+                                } else if e.fract() == 0.0 && e.abs() <= 64.0 {
+                                    a.powi(e as i32)
+                                } else {
+                                    a.powf(e)
+                                }
+                            };
+                            let (f, d1, d2) = (p(b), b * p(b - 1.0), b * (b - 1.0) * p(b - 2.0));
+                            [f, d1 * a1, d2 * a1 * a1 + d1 * a2]
+                        }
+                        Instr::Pow => {
+                            // f = exp(b ln a): u = b ln a, f' = f u', f'' = f (u'' + u'²).
+                            let l = a.ln();
+                            let u1 = b1 * l + b * a1 / a;
+                            let u2 = b2 * l + 2.0 * b1 * a1 / a + b * (a2 / a - a1 * a1 / (a * a));
+                            let f = a.powf(b);
+                            [f, f * u1, f * (u2 + u1 * u1)]
+                        }
+                        _ => unreachable!(),
+                    };
+                }
+            }
+        }
+        Some(st[0])
+    }
+
+    /// Compiles `text` and keeps the program for [`Compiled::eval_jet`] only if its value and
+    /// both derivatives agree with `reference` (exmex's own three expressions) at sample times:
+    /// to 1e-10 relative where the reference is finite.
+    pub(crate) fn verified_jet(
+        text: &str,
+        var: &str,
+        reference: impl Fn(usize, f64) -> Option<f64>,
+    ) -> Option<Compiled> {
+        let c = Compiled::compile(text, var)?;
+        let mut finite = 0;
+        for k in 0..64 {
+            let t = -1.0 + 0.173 * k as f64 + 1e-3 * (k * k) as f64;
+            let mine = c.eval_jet(t)?;
+            for (d, m) in mine.iter().enumerate() {
+                match reference(d, t) {
+                    Some(r) if r.is_finite() => {
+                        finite += 1;
+                        if (m - r).abs() > 1e-10 * r.abs().max(1.0) {
+                            return None;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        (finite > 0).then_some(c)
     }
 }
 

@@ -22,6 +22,7 @@ pub mod plot;
 pub mod reference;
 pub mod report;
 pub mod rnea;
+pub mod run;
 pub mod scenario;
 pub mod scenario_file;
 pub mod seed;
@@ -29,7 +30,9 @@ pub mod sim;
 pub mod sizing;
 pub mod sweep;
 pub mod table;
+pub mod text;
 mod urdf_read;
+pub mod warnings;
 pub mod wrench;
 
 pub use error::{Error, Result};

@@ -1153,7 +1153,7 @@ fn scenario_metadata(
     let mut program = BTreeMap::new();
     program.insert("name".into(), "kinetostat".into());
     program.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-    program.insert("wrench_convention".into(), crate::report::CONVENTION.into());
+    program.insert("wrench_convention".into(), crate::wrench::CONVENTION.into());
     let mut display = BTreeMap::new();
     display.insert("arrow_scale_m_per_N".into(), format!("{}", arrows.m_per_n));
     display.insert(

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use kinetostat::model::{InertiaPolicy, LoadOptions, Model, WarningKind};
 use kinetostat::scenario_file::{LogSpec, ScenarioFile, hold_still_scenario};
-use kinetostat::{Error, report, seed};
+use kinetostat::{Error, seed};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -276,7 +276,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 Some(name) => Some(model.require_joint(&name, "--reaction-joint")?),
                 None => None,
             };
-            let log = logging.then(|| report::LogOptions {
+            let log = logging.then(|| kinetostat::run::LogOptions {
                 path: out.unwrap_or_else(|| PathBuf::from(format!("{}.mcap", model.name))),
                 hz: log_hz,
                 package_paths: package_path,
@@ -293,7 +293,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             let bar = Progress::new(quiet, "simulating");
             let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
-            let options = report::RunOptions {
+            let options = kinetostat::run::RunOptions {
                 at: &at,
                 log,
                 plot: plot.clone(),
@@ -301,7 +301,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 skip_reference: false,
                 progress: Some(&progress),
             };
-            let result = report::simulate_with(Arc::new(model), scenario, &options);
+            let result = kinetostat::run::simulate_with(Arc::new(model), scenario, &options);
             bar.finish();
             let (report, summary) = match result {
                 Ok(x) => x,

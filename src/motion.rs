@@ -144,6 +144,9 @@ pub struct TimeFunction {
     exprs: Option<Box<[Expr; 3]>>,
     /// Compiled programs of the three, where each was verified against exmex.
     fast: [Option<crate::compiled::Compiled>; 3],
+    /// The expression compiled for second-order jets (value and both derivatives in one
+    /// pass), where it was verified against exmex's three expressions.
+    jet: Option<crate::compiled::Compiled>,
     constant: f64,
     /// A spline through samples instead of an expression.
     table: Option<std::sync::Arc<crate::table::TableLaw>>,
@@ -203,6 +206,7 @@ impl TimeFunction {
                     text: text.to_string(),
                     exprs: None,
                     fast: [None, None, None],
+                    jet: None,
                     constant: c,
                     table: None,
                     scale: 1.0,
@@ -219,10 +223,15 @@ impl TimeFunction {
                     let e = &exprs[k];
                     crate::compiled::Compiled::verified(e.unparse(), "t", |t| e.eval(&[t]).ok())
                 });
+                let jet =
+                    crate::compiled::Compiled::verified_jet(exprs[0].unparse(), "t", |k, t| {
+                        exprs[k].eval(&[t]).ok()
+                    });
                 let f = TimeFunction {
                     text: text.to_string(),
                     exprs: Some(exprs),
                     fast,
+                    jet,
                     constant: 0.0,
                     table: None,
                     scale: 1.0,
@@ -253,6 +262,7 @@ impl TimeFunction {
             text: format!("{value}"),
             exprs: None,
             fast: [None, None, None],
+            jet: None,
             constant: value,
             table: None,
             scale: 1.0,
@@ -268,6 +278,7 @@ impl TimeFunction {
             text: format!("table {}", table.source()),
             exprs: None,
             fast: [None, None, None],
+            jet: None,
             constant: 0.0,
             table: Some(std::sync::Arc::new(table)),
             scale: 1.0,
@@ -386,11 +397,28 @@ impl TimeFunction {
 
     /// (f'(t), f''(t)).
     pub fn rates(&self, t: f64) -> Result<(f64, f64)> {
-        Ok((self.eval_k(1, t)?, self.eval_k(2, t)?))
+        let (_, d1, d2) = self.eval3(t)?;
+        Ok((d1, d2))
     }
 
     /// (f(t), f'(t), f''(t)).
     pub fn eval3(&self, t: f64) -> Result<(f64, f64, f64)> {
-        Ok((self.eval_k(0, t)?, self.eval_k(1, t)?, self.eval_k(2, t)?))
+        let Some(jet) = self.jet.as_ref().filter(|_| self.table.is_none()) else {
+            return Ok((self.eval_k(0, t)?, self.eval_k(1, t)?, self.eval_k(2, t)?));
+        };
+        let ts = self.time_scale;
+        let Some([v, d1, d2]) = jet.eval_jet(if ts == 1.0 { t } else { t / ts }) else {
+            return Ok((self.eval_k(0, t)?, self.eval_k(1, t)?, self.eval_k(2, t)?));
+        };
+        if !(v.is_finite() && d1.is_finite() && d2.is_finite()) {
+            // Say which, as the one-at-a-time evaluation does.
+            return Ok((self.eval_k(0, t)?, self.eval_k(1, t)?, self.eval_k(2, t)?));
+        }
+        // d/dt of base(t / ts) brings a factor 1/ts per derivative (exact for ts = 1).
+        Ok((
+            self.scale * v + self.offset,
+            self.scale * d1 / ts,
+            self.scale * d2 / (ts * ts),
+        ))
     }
 }

@@ -632,7 +632,8 @@ impl Simulation {
                 .expect("multibody");
             self.disp.resize(mb.ndofs(), 0.0);
             mb.apply_displacements(&self.disp);
-            mb.forward_kinematics(&self.bodies, false);
+            // Poses only: this path reads nothing else (vendored rapier's patch 3).
+            mb.forward_kinematics_poses(&self.bodies, false);
         } else {
             {
                 // The prescribed joints' accelerations, which rapier's patched multibody puts

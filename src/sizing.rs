@@ -24,8 +24,8 @@
 //! verdict: the margin is (limit − peak) / limit, negative when the limit is exceeded.
 
 use crate::model::{JointKind, Model};
-use crate::report::{fixed, unsigned_zero, widths, write_row};
 use crate::sim::StepResult;
+use crate::text::{fixed, unsigned_zero, widths, write_row};
 use serde::Serialize;
 use std::fmt::Write as _;
 

@@ -32,10 +32,11 @@
 
 use crate::error::{Error, Result};
 use crate::model::{InertiaPolicy, Model};
-use crate::report::{LogOptions, RunOptions, fixed, simulate_with, unsigned_zero, widths};
+use crate::run::{LogOptions, RunOptions, simulate_with};
 use crate::scenario::{Drive, Scenario};
 use crate::scenario_file::ScenarioFile;
 use crate::sizing::{JointSizing, Sizing};
+use crate::text::{fixed, unsigned_zero, widths};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;

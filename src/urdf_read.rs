@@ -12,7 +12,7 @@
 //!   ever reads text of URDF's shape, written by this module.
 
 use crate::error::{Error, Result};
-use crate::model::{Warning, WarningKind};
+use crate::warnings::{Warning, WarningKind};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use xml::common::Position;

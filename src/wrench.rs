@@ -197,3 +197,6 @@ pub fn reactions(
         };
     }
 }
+
+/// The wrench convention in words (the same text as the crate docs).
+pub const CONVENTION: &str = "wrench = force and moment that the parent link exerts on the child link through the joint, moment about the joint frame's origin (the child link frame's origin), in the joint frame's axes (force, torque) and in world axes (force_world, torque_world); actuation = its component along the joint axis (torque for revolute, force for prismatic); SI units";

@@ -4,12 +4,13 @@
 //! command line on a few of them.
 //!
 //! Most faults show when the file is read (`ScenarioFile::read`); a few only while running
-//! (`report::simulate`): an expression that is not finite at some step, a motion that leaves the
+//! (`run::simulate`): an expression that is not finite at some step, a motion that leaves the
 //! joint limits under `limits = "error"`. The expected phrases are the messages of
 //! `src/scenario_file.rs`, `src/scenario.rs`, `src/motion.rs`, `src/table.rs`, `src/model.rs` and
 //! `src/sim.rs`, in the shapes `src/error.rs` gives them.
 
-use kinetostat::report::{self, RunReport};
+use kinetostat::report::RunReport;
+use kinetostat::run;
 use kinetostat::scenario_file::ScenarioFile;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -29,7 +30,7 @@ fn scenario_path(file: &str) -> PathBuf {
 enum Stage {
     /// `ScenarioFile::read` refuses the file.
     Read,
-    /// The file reads; `report::simulate` returns the error.
+    /// The file reads; `run::simulate` returns the error.
     Run,
     /// The file reads and the run succeeds, with a warning in `RunReport::warnings`.
     Warn,
@@ -46,7 +47,7 @@ struct Case {
     file: &'static str,
     stage: Stage,
     /// The file the message must name: the scenario file itself, or the file it refers to where
-    /// the fault is (a CSV table, a URDF). Unused for run-time cases (`report::simulate` does not
+    /// the fault is (a CSV table, a URDF). Unused for run-time cases (`run::simulate` does not
     /// know the scenario file).
     names: &'static str,
     /// Substrings the message must contain besides the file name.
@@ -88,11 +89,11 @@ fn read(case: &Case) -> kinetostat::Result<ScenarioFile> {
 /// Runs a scenario file that has been read, without a panic.
 fn run(case: &Case, f: ScenarioFile) -> kinetostat::Result<RunReport> {
     catch_unwind(AssertUnwindSafe(|| {
-        report::simulate(Arc::new(f.model), f.scenario, &[])
+        run::simulate(Arc::new(f.model), f.scenario, &[])
     }))
     .unwrap_or_else(|p| {
         panic!(
-            "{}: report::simulate panicked instead of returning an error: {}",
+            "{}: run::simulate panicked instead of returning an error: {}",
             case.file,
             panic_text(p.as_ref())
         )
@@ -124,7 +125,7 @@ fn check_scenario(case: &Case) {
             });
             match (case.stage, run(case, f)) {
                 (Stage::Run, Ok(r)) => panic!(
-                    "{file}: report::simulate ran a bad scenario to the end ({} steps, warnings {:?})",
+                    "{file}: run::simulate ran a bad scenario to the end ({} steps, warnings {:?})",
                     r.steps, r.warnings
                 ),
                 (Stage::Run, Err(e)) => ("error message", e.to_string(), vec![]),

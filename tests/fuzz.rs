@@ -7,14 +7,14 @@
 //! (b) Random scenario TOML — random keys and values, motion and effort expressions from a small
 //!     grammar (t, numbers, + - * / ^, sin cos exp sqrt ln, sometimes unbalanced parentheses) —
 //!     goes through `ScenarioFile::parse` on the three-member robot; where it is accepted, a short
-//!     run (dt = 1e-3 s, 0.01 s) goes through `report::simulate`. Either may return an error;
+//!     run (dt = 1e-3 s, 0.01 s) goes through `run::simulate`. Either may return an error;
 //!     neither may panic.
 //!
 //! A panic fails the property and proptest prints the smallest input it found. Failures are not
 //! persisted to files; the printed input is the reproduction.
 
 use kinetostat::model::{InertiaPolicy, LoadOptions, Model};
-use kinetostat::report;
+use kinetostat::run;
 use kinetostat::scenario_file::{RobotSource, ScenarioFile};
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -482,7 +482,7 @@ proptest! {
             scenario.dt = 1e-3;
             scenario.duration = 0.01;
             // Ok or Err are both fine; a panic fails the property.
-            let _ = report::simulate(Arc::new(f.model), scenario, &[]);
+            let _ = run::simulate(Arc::new(f.model), scenario, &[]);
         }
     }
 }
@@ -505,7 +505,7 @@ fn some_random_scenarios_parse_and_run() {
             let mut scenario = f.scenario;
             scenario.dt = 1e-3;
             scenario.duration = 0.01;
-            ran += report::simulate(Arc::new(f.model), scenario, &[]).is_ok() as usize;
+            ran += run::simulate(Arc::new(f.model), scenario, &[]).is_ok() as usize;
         }
     }
     println!("of {n} random scenarios {parsed} parse and {ran} run to the end");

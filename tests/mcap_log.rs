@@ -16,7 +16,8 @@ use kinetostat::error::Error;
 use kinetostat::log::messages as km;
 use kinetostat::model::Model;
 use kinetostat::motion::TimeFunction;
-use kinetostat::report::{LogOptions, LogSummary, RunOptions, RunReport};
+use kinetostat::report::RunReport;
+use kinetostat::run::{LogOptions, LogSummary, RunOptions};
 use kinetostat::scenario::{Drive, Scenario};
 use kinetostat::seed;
 use kinetostat::sim::{Simulation, StepResult};
@@ -68,7 +69,7 @@ fn run_logged(
     hz: Option<f64>,
     interrupt: Option<&std::sync::atomic::AtomicBool>,
 ) -> kinetostat::Result<(RunReport, Option<LogSummary>)> {
-    kinetostat::report::simulate_with(
+    kinetostat::run::simulate_with(
         Arc::new(model.clone()),
         sc.clone(),
         &RunOptions {

@@ -11,7 +11,7 @@
 
 use kinetostat::meshes::{MeshError, MeshResolver, MeshStore, PackageRoots, media_type};
 use kinetostat::model::Model;
-use kinetostat::report::{LogOptions, LogSummary, RunOptions, simulate_with};
+use kinetostat::run::{LogOptions, LogSummary, RunOptions, simulate_with};
 use kinetostat::scenario_file::{ScenarioFile, hold_still_scenario};
 use prost_reflect::{DescriptorPool, DynamicMessage, ReflectMessage, Value};
 use std::path::{Path, PathBuf};

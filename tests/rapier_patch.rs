@@ -147,3 +147,49 @@ fn a_kinematic_revolute_joint_on_a_tilted_axis_drives_the_free_hinge_it_carries(
     );
     assert_eq!(e[arm_dof], 0.0, "a kinematic dof takes no impulse");
 }
+
+/// kinetostat patch 3: `forward_kinematics_poses` gives every link the pose
+/// `forward_kinematics` gives it, bit for bit (it is the same code without the jacobians).
+#[test]
+fn forward_kinematics_poses_equal_forward_kinematics() {
+    let mut bodies = RigidBodySet::new();
+    let mut joints = MultibodyJointSet::new();
+    let ground = bodies.insert(RigidBodyBuilder::fixed());
+    let mut prev = ground;
+    let mut links = Vec::new();
+    for k in 0..4 {
+        let b = bodies.insert(RigidBodyBuilder::dynamic().additional_mass_properties(
+            MassProperties::new(
+                Vector::new(0.1, 0.0, 0.0),
+                1.0,
+                Vector::new(0.01, 0.02, 0.03),
+            ),
+        ));
+        let axis = if k % 2 == 0 { Vector::Y } else { Vector::Z };
+        let joint = RevoluteJointBuilder::new(axis)
+            .local_anchor1(Vector::new(0.3, 0.0, 0.1))
+            .build();
+        joints.insert(prev, b, joint, true).unwrap();
+        links.push(b);
+        prev = b;
+    }
+    let handle = joints.rigid_body_link(prev).unwrap().multibody;
+    let mb = joints.get_multibody_mut(handle).unwrap();
+    mb.forward_kinematics(&bodies, true);
+    let disp: Vec<f64> = (0..mb.ndofs()).map(|k| 0.3 + 0.7 * k as f64).collect();
+    mb.apply_displacements(&disp);
+    mb.forward_kinematics(&bodies, false);
+    let full: Vec<Pose> = (0..mb.num_links())
+        .map(|i| *mb.link(i).unwrap().local_to_world())
+        .collect();
+    // Move away and back, then poses only.
+    let back: Vec<f64> = disp.iter().map(|d| -d).collect();
+    mb.apply_displacements(&back);
+    mb.forward_kinematics(&bodies, false);
+    mb.apply_displacements(&disp);
+    mb.forward_kinematics_poses(&bodies, false);
+    for (i, want) in full.iter().enumerate() {
+        let got = mb.link(i).unwrap().local_to_world();
+        assert_eq!(got, want, "link {i}");
+    }
+}

@@ -531,7 +531,7 @@ fn a_free_joint_stops_at_its_limits() {
         worst_follow < 1e-9,
         "follower off its coupling by {worst_follow:e} m"
     );
-    let report = kinetostat::report::simulate(model, sim.scenario().clone(), &[]).unwrap();
+    let report = kinetostat::run::simulate(model, sim.scenario().clone(), &[]).unwrap();
     assert!(
         report
             .warnings

@@ -39,7 +39,8 @@
 //! leading term, and to shrink 100× from h = 1e-3 to 1e-4.
 
 use kinetostat::motion::TimeFunction;
-use kinetostat::report::{self, RunOptions, RunReport};
+use kinetostat::report::RunReport;
+use kinetostat::run::{self, RunOptions};
 use kinetostat::scenario::Drive;
 use kinetostat::seed;
 use kinetostat::sizing::{JointSizing, Sizing};
@@ -337,7 +338,7 @@ fn bearings(t: f64) -> Bearings {
 fn seed_run(dt: f64, duration: f64) -> RunReport {
     let model = seed::model().unwrap();
     let sc = seed::scenario(&model, dt, duration).unwrap();
-    report::simulate(Arc::new(model), sc, &[]).unwrap()
+    run::simulate(Arc::new(model), sc, &[]).unwrap()
 }
 
 fn joint<'a>(s: &'a Sizing, name: &str) -> &'a JointSizing {
@@ -969,7 +970,7 @@ fn a_faster_slider_exceeds_the_effort_rating_by_the_closed_form_margin() {
         Drive::Prescribed(TimeFunction::parse("1.2 - 200*t^3", "fast S3").unwrap()),
     )
     .unwrap();
-    let r = report::simulate(Arc::new(model), sc, &[]).unwrap();
+    let r = run::simulate(Arc::new(model), sc, &[]).unwrap();
     assert!(
         r.warnings.is_empty(),
         "S3 stays within its limits: {:?}",
@@ -1228,7 +1229,7 @@ fn plots_are_written_for_every_joint_at_the_stated_size() {
     let dir = tmp.path().join("plots");
     let model = seed::model().unwrap();
     let sc = seed::scenario(&model, 1e-4, T_END).unwrap();
-    let (r, log) = report::simulate_with(
+    let (r, log) = run::simulate_with(
         Arc::new(model),
         sc,
         &RunOptions {
@@ -1495,7 +1496,7 @@ fn ratings_without_position_limits_and_dotted_joint_names() {
     .expect("the rail scenario reads");
     let dir = std::env::temp_dir().join(format!("kinetostat-rail-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let (r, _) = report::simulate_with(
+    let (r, _) = run::simulate_with(
         Arc::new(f.model),
         f.scenario,
         &RunOptions {
@@ -1537,7 +1538,7 @@ fn ur10_path() -> PathBuf {
 fn ur10_held_still() -> RunReport {
     let model = kinetostat::model::Model::from_urdf_file(ur10_path()).expect("the UR10 loads");
     let sc = kinetostat::scenario_file::hold_still_scenario(&model, 1e-3, 0.01);
-    report::simulate(Arc::new(model), sc, &[]).expect("the UR10 runs")
+    run::simulate(Arc::new(model), sc, &[]).expect("the UR10 runs")
 }
 
 /// The built-in scenario, as `kinetostat simulate` runs it, reported at `at` (its own report
@@ -1545,7 +1546,7 @@ fn ur10_held_still() -> RunReport {
 fn seed_default(at: &[f64]) -> RunReport {
     let f = seed::scenario_file().expect("the built-in scenario reads");
     let at = if at.is_empty() { &f.report_times } else { at };
-    report::simulate(Arc::new(f.model), f.scenario, at).expect("the built-in scenario runs")
+    run::simulate(Arc::new(f.model), f.scenario, at).expect("the built-in scenario runs")
 }
 
 /// The negative zeros printed in `text`: a '-' that does not continue a word, a number or an

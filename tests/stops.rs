@@ -145,7 +145,7 @@ fn a_pendulum_swings_into_its_stop_and_rests_on_it() {
 
     // The sizing report carries the stop's load: at least the holding load, and its impulse.
     let report =
-        kinetostat::report::simulate(Arc::new(model.clone()), scenario(&model, dt), &[]).unwrap();
+        kinetostat::run::simulate(Arc::new(model.clone()), scenario(&model, dt), &[]).unwrap();
     let pivot = &report.sizing.joints[0];
     assert!(pivot.peak_stop_load.value >= hold * (1.0 - 1e-9));
     // The impulse: the impact's (J·|θ̇| at arrival) plus the holding load over the rest.
