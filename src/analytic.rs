@@ -266,4 +266,10 @@ impl SeedReference {
     pub fn at(&self, t: f64) -> Result<SeedSolution> {
         Ok(self.arm.solve(self.phi2.eval3(t)?, self.s3.eval3(t)?))
     }
+
+    /// The solution for the laws' values (φ₂, φ̇₂, φ̈₂) and (S₃, Ṡ₃, S̈₃) at an instant, as
+    /// [`Self::at`] evaluates them.
+    pub fn at_state(&self, phi2: (f64, f64, f64), s3: (f64, f64, f64)) -> SeedSolution {
+        self.arm.solve(phi2, s3)
+    }
 }

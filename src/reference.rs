@@ -119,7 +119,17 @@ impl Reference {
         r: &StepResult,
     ) -> Result<&[JointWrench]> {
         if let Some(seed) = &self.seed {
-            let s = seed.at(r.time)?;
+            // The laws' values the simulation evaluated for this instant, where it has them.
+            let [a, b] = [seed.arm.joints[1], seed.arm.joints[2]];
+            let s = match (
+                r.laws.get(a).copied().flatten(),
+                r.laws.get(b).copied().flatten(),
+            ) {
+                (Some([q, qd, qdd]), Some([s, sd, sdd])) => {
+                    seed.at_state((q, qd, qdd), (s, sd, sdd))
+                }
+                _ => seed.at(r.time)?,
+            };
             for (slot, &j) in seed.arm.joints.iter().enumerate() {
                 self.out[j] = s.wrenches[slot];
             }
@@ -143,7 +153,10 @@ impl Reference {
         for j in 0..model.joints.len() {
             match &self.laws[j] {
                 Some(law) => {
-                    let (q, qd, qdd) = law.eval3(r.time)?;
+                    let (q, qd, qdd) = match r.laws.get(j).copied().flatten() {
+                        Some([q, qd, qdd]) => (q, qd, qdd),
+                        None => law.eval3(r.time)?,
+                    };
                     (self.q[j], self.qd[j], self.qdd[j]) = (q, qd, qdd);
                 }
                 None => {

@@ -124,6 +124,9 @@ pub struct StepResult {
     /// convention as `wrenches`, with the stop's own impulse as `limit`). The wrenches of that
     /// step hold the smooth motion only (see [`crate::sim`]).
     pub impulses: Vec<JointWrench>,
+    /// Per joint in model order: for a prescribed joint, its law's (q, q̇, q̈) at this instant,
+    /// evaluated once for the step and shared with the references; `None` otherwise.
+    pub laws: Vec<Option<[f64; 3]>>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -162,6 +165,8 @@ pub struct Simulation {
     /// Joint velocities and accelerations at the current instant.
     qd: Vec<f64>,
     qdd: Vec<f64>,
+    /// The prescribed joints' laws at the current instant (see [`StepResult::laws`]).
+    laws: Vec<Option<[f64; 3]>>,
     motions: Vec<LinkMotion>,
     applied: Vec<AppliedLoad>,
     result: StepResult,
@@ -346,6 +351,7 @@ impl Simulation {
             curr: Snapshot::default(),
             qd: Vec::new(),
             qdd: Vec::new(),
+            laws: Vec::new(),
             motions: Vec::new(),
             applied: Vec::new(),
             result: StepResult::default(),
@@ -529,6 +535,8 @@ impl Simulation {
         let nj = self.model.joints.len();
         self.qd.resize(nj, 0.0);
         self.qdd.resize(nj, 0.0);
+        self.laws.clear();
+        self.laws.resize(nj, None);
         let use_pipeline = !self.kinematic_only || self.force_pipeline;
         if use_pipeline {
             for b in &self.body {
@@ -549,9 +557,10 @@ impl Simulation {
                     (Drive::Prescribed(law), Some(k)) => {
                         // The law's own derivatives at t_n, and the velocity that lands rapier's
                         // integrator exactly on the law at t_{n+1}.
-                        let (qd, qdd) = law.rates(t)?;
+                        let (q, qd, qdd) = law.eval3(t)?;
                         self.qd[j] = qd;
                         self.qdd[j] = qdd;
+                        self.laws[j] = Some([q, qd, qdd]);
                         let q_next = law.value(t_next)?;
                         let joint = &self.model.joints[j];
                         if let (Some(beyond), Some(l)) = (limit_excess(joint, q_next), joint.limit)
@@ -710,6 +719,7 @@ impl Simulation {
         }
         r.link_poses.clone_from(&self.curr.poses);
         r.loads.clone_from(&self.applied);
+        r.laws.clone_from(&self.laws);
         if self.extract {
             wrench::link_motions(
                 &self.model,
