@@ -162,11 +162,32 @@ pub struct LayoutSpec<'a> {
 /// Robots with more moving joints than this get their effort plots in tabs of this many.
 const PLOTS_PER_TAB: usize = 6;
 
-/// Labels of the arrows are shown by default up to this many joints.
-pub const MAX_LABELLED_JOINTS: usize = 6;
+/// Labels of the arrows are shown by default up to this many moving joints.
+pub const MAX_LABELLED_JOINTS: usize = 4;
 
 fn series(path: String, label: &str) -> Value {
     json!({ "value": path, "enabled": true, "timestampMethod": "receiveTime", "label": label })
+}
+
+/// A reference series: points without a line, so that a simulated curve lying on it shows
+/// through.
+fn reference_series(path: String, label: &str) -> Value {
+    let mut v = series(path, label);
+    v["showLine"] = json!(false);
+    v
+}
+
+/// A topic in a message path: quoted where it holds characters Foxglove's path grammar does not
+/// take bare (anything but letters, digits, `_`, `-` and `/`).
+pub fn topic_in_path(topic: &str) -> String {
+    if topic
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '/'))
+    {
+        topic.to_string()
+    } else {
+        format!("\"{}\"", topic.replace('\\', "\\\\").replace('"', "\\\""))
+    }
 }
 
 fn plot(title: &str, paths: Vec<Value>) -> Value {
@@ -266,7 +287,7 @@ pub fn layout(spec: &LayoutSpec) -> Value {
         "topics": {
             "/robot": { "visible": true },
             "/loads": { "visible": true },
-            "/labels": { "visible": model.joints.len() <= MAX_LABELLED_JOINTS },
+            "/labels": { "visible": moving.len() <= MAX_LABELLED_JOINTS },
             "/tf": { "visible": true }
         },
         "layers": {
@@ -318,19 +339,25 @@ pub fn layout(spec: &LayoutSpec) -> Value {
                 title.to_string(),
                 vec![
                     series(
-                        format!("/wrench/{name}.actuation"),
+                        format!("{}.actuation", topic_in_path(&format!("/wrench/{name}"))),
                         &format!("{short} simulated"),
                     ),
-                    series(
+                    reference_series(
                         format!("/analytic/lagrange.{field}"),
                         &format!("{short} Lagrange"),
                     ),
                 ],
             ),
             None => {
-                let mut paths = vec![series(format!("/wrench/{name}.actuation"), "simulated")];
+                let mut paths = vec![series(
+                    format!("{}.actuation", topic_in_path(&format!("/wrench/{name}"))),
+                    "simulated",
+                )];
                 if spec.analytic {
-                    paths.push(series(format!("/analytic/{name}.actuation"), "reference"));
+                    paths.push(reference_series(
+                        format!("{}.actuation", topic_in_path(&format!("/analytic/{name}"))),
+                        "reference",
+                    ));
                 }
                 let what = if joint.kind.is_rotational() {
                     "torque"
@@ -369,7 +396,10 @@ pub fn layout(spec: &LayoutSpec) -> Value {
         for (part, label) in [("force", "F"), ("torque", "M")] {
             for axis in ["x", "y", "z"] {
                 paths.push(series(
-                    format!("/wrench/{name}.{part}.{axis}"),
+                    format!(
+                        "{}.{part}.{axis}",
+                        topic_in_path(&format!("/wrench/{name}"))
+                    ),
                     &format!("{label}{axis}"),
                 ));
             }
@@ -464,4 +494,19 @@ pub fn layout_path(mcap: &std::path::Path) -> std::path::PathBuf {
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_else(|| "run".into());
     mcap.with_file_name(format!("{stem}.layout.json"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::topic_in_path;
+
+    /// Topics with characters outside Foxglove's bare topic grammar are quoted in message paths.
+    #[test]
+    fn odd_joint_names_are_quoted_in_message_paths() {
+        assert_eq!(topic_in_path("/wrench/joint_a"), "/wrench/joint_a");
+        assert_eq!(topic_in_path("/wrench/base-link"), "/wrench/base-link");
+        assert_eq!(topic_in_path("/wrench/arm.joint"), "\"/wrench/arm.joint\"");
+        assert_eq!(topic_in_path("/wrench/j 1"), "\"/wrench/j 1\"");
+        assert_eq!(topic_in_path("/wrench/a\"b"), "\"/wrench/a\\\"b\"");
+    }
 }

@@ -231,13 +231,18 @@ const LOAD_COLOR: [f64; 4] = [0.85, 0.1, 0.1, 1.0];
 
 /// Colour of the reaction arrow of joint k (a small fixed palette).
 fn joint_color(k: usize) -> [f64; 4] {
-    const P: [[f64; 4]; 6] = [
+    // Ten distinct colours (matplotlib's tab10 without its red, which is the loads').
+    const P: [[f64; 4]; 10] = [
         [0.12, 0.47, 0.71, 1.0],
         [0.17, 0.63, 0.17, 1.0],
         [0.58, 0.40, 0.74, 1.0],
         [0.09, 0.75, 0.81, 1.0],
         [0.74, 0.74, 0.13, 1.0],
         [0.55, 0.34, 0.29, 1.0],
+        [1.00, 0.50, 0.05, 1.0],
+        [0.89, 0.47, 0.76, 1.0],
+        [0.50, 0.50, 0.50, 1.0],
+        [0.10, 0.20, 0.45, 1.0],
     ];
     P[k % P.len()]
 }
@@ -770,7 +775,12 @@ impl LogWriter {
                 arrows.push(a);
                 texts.texts.push(label(
                     &tip(&at, &w.force_world),
-                    format!("{} {:.2} N", self.joints[k].2, w.force_world.norm()),
+                    format!(
+                        "{} reaction on {} {:.2} N",
+                        self.joints[k].2,
+                        self.link_names[child],
+                        w.force_world.norm()
+                    ),
                     joint_color(k),
                 ));
             }

@@ -173,7 +173,7 @@ impl LoadFlags {
             }
             counts
                 .iter()
-                .map(|(k, n)| format!("{n} {k}"))
+                .map(|(k, n)| format!("{n} × {k}"))
                 .collect::<Vec<_>>()
                 .join(", ")
         };

@@ -667,7 +667,7 @@ impl Model {
                     src,
                     format!("link {}", at(first)),
                     format!(
-                        "{what}{also} (refused by --strict-inertia; without it such a tensor is loaded as given, with a warning, and --repair-inertia replaces it by the nearest physical one)"
+                        "{what}{also} (refused by --strict-inertia or strict_inertia = true; without it such a tensor is loaded as given, with a warning, and --repair-inertia replaces it by the nearest physical one)"
                     ),
                 ));
             }
@@ -703,13 +703,13 @@ impl Model {
                 },
                 line: None,
                 message: format!(
-                    "{} no rigid body can have; {} never move (the fixed root and what is welded to it), so {} cannot change any joint's wrench: only mass and centre of mass enter, through the welds' reactions; {done}",
+                    "{} no rigid body can have; {} (the fixed root and what is welded to it), so {} cannot change any joint's wrench: only mass and centre of mass enter, through the welds' reactions; {done}",
                     if still.len() == 1 {
                         "an inertia tensor"
                     } else {
                         "inertia tensors"
                     },
-                    if still.len() == 1 { "it does" } else { "they" },
+                    if still.len() == 1 { "it never moves" } else { "they never move" },
                     if still.len() == 1 {
                         "its tensor"
                     } else {
@@ -846,8 +846,10 @@ impl Model {
                     format!("<axis xyz> ({}, {}, {}) is not finite", raw.x, raw.y, raw.z),
                 ));
             }
-            let n = raw.norm();
-            if n < 1e-12 {
+            // Scaled by the largest component first, so that neither a huge nor a tiny axis
+            // overflows or underflows its norm: any non-zero vector is a direction.
+            let big = raw.amax();
+            if big == 0.0 {
                 return Err(Error::model(
                     src,
                     el,
@@ -857,7 +859,8 @@ impl Model {
                     ),
                 ));
             }
-            raw / n
+            let r = raw / big;
+            r / r.norm()
         };
         let l = &uj.limit;
         // urdf-rs fills an absent <limit> with zeros (URDF < 1.2) or infinities (>= 1.2).

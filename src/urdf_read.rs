@@ -91,6 +91,7 @@ fn required_attributes(tag: &str, parent: &str) -> &'static [&'static str] {
         ("mesh", _) => &["filename"],
         ("color", _) => &["rgba"],
         ("mimic", _) => &["joint"],
+        ("safety_controller", _) => &["k_velocity"],
         ("material", _) => &["name"],
         _ => &[],
     }
@@ -127,6 +128,13 @@ fn numeric_attributes(tag: &str) -> &'static [(&'static str, usize)] {
         "mesh" => &[("scale", 3)],
         "color" => &[("rgba", 4)],
         "mimic" => &[("multiplier", 1), ("offset", 1)],
+        "calibration" => &[("rising", 1), ("falling", 1), ("reference_position", 1)],
+        "safety_controller" => &[
+            ("soft_lower_limit", 1),
+            ("soft_upper_limit", 1),
+            ("k_position", 1),
+            ("k_velocity", 1),
+        ],
         _ => &[],
     }
 }
@@ -251,6 +259,8 @@ struct Pass<'a> {
     warnings: Vec<Warning>,
     link_lines: HashMap<String, u64>,
     joint_lines: HashMap<String, u64>,
+    /// URDF before 1.2 (urdf-rs then needs `<limit velocity>`; 1.2 gives it a default).
+    before_1_2: bool,
 }
 
 fn escape(v: &str, out: &mut String) {
@@ -332,6 +342,14 @@ impl Pass<'_> {
                 }
             }
         }
+        if tag == "limit" && self.before_1_2 && node.attr("velocity").is_none() {
+            return Err(self.error(
+                path,
+                format!(
+                    "<limit> at line {line} has no velocity attribute (URDF before 1.2 needs one)"
+                ),
+            ));
+        }
         for key in required_attributes(tag, parent) {
             if node.attr(key).is_none() {
                 let what = if tag == "material" && depth == 1 {
@@ -357,12 +375,18 @@ impl Pass<'_> {
                 ));
             }
         }
-        if tag == "geometry"
-            && !node
-                .children
-                .iter()
-                .any(|c| c.prefix.is_none() && children_of("geometry").contains(&c.tag.as_str()))
-        {
+        let shapes = node
+            .children
+            .iter()
+            .filter(|c| c.prefix.is_none() && children_of("geometry").contains(&c.tag.as_str()))
+            .count();
+        if tag == "geometry" && shapes > 1 {
+            return Err(self.error(
+                path,
+                format!("<geometry> at line {line} has {shapes} shapes; it holds exactly one"),
+            ));
+        }
+        if tag == "geometry" && shapes == 0 {
             return Err(self.error(
                 path,
                 format!(
@@ -472,6 +496,11 @@ pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
         warnings: Vec::new(),
         link_lines: HashMap::new(),
         joint_lines: HashMap::new(),
+        before_1_2: root
+            .attr("version")
+            .and_then(|v| v.trim().split_once('.'))
+            .and_then(|(a, b)| Some((a.parse::<u32>().ok()?, b.parse::<u32>().ok()?)))
+            .is_none_or(|v| v < (1, 2)),
     };
     pass.element(&root, &mut Vec::new())?;
     // What was left out, naming where the first ones are; these warnings come after the

@@ -780,6 +780,17 @@ fn layout_paths(layout: &serde_json::Value) -> (Paths, Paths) {
 /// starts with; the segments are plain field names, or a repeated field with an index
 /// (`joints[3]`); no slices, filters or variables.
 fn split_message_path<'p>(path: &'p str, topics: &BTreeSet<&str>) -> (&'p str, Vec<&'p str>) {
+    // A quoted topic (`"/wrench/arm.joint".actuation`): the text between the quotes.
+    if let Some(rest) = path.strip_prefix('"') {
+        let end = rest.find('"').expect("a closing quote");
+        let topic = &rest[..end];
+        assert!(
+            topics.contains(topic),
+            "layout path {path:?}: topic {topic:?} is not in the log"
+        );
+        let fields: Vec<&str> = rest[end + 2..].split('.').collect();
+        return (topic, fields);
+    }
     let topic = topics
         .iter()
         .filter(|t| {
@@ -1205,6 +1216,18 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     cleanup(&[&p1, &p2, &p3, &p4]);
 }
 
+/// A number the file states in its `display` metadata.
+fn display_value(bytes: &[u8], key: &str) -> f64 {
+    let s = summary(bytes);
+    let mi = s
+        .metadata_indexes
+        .iter()
+        .find(|m| m.name == "display")
+        .expect("a display metadata record");
+    let m = mcap::read::metadata(bytes, mi).expect("the display metadata reads");
+    m.metadata[key].parse().expect("a number")
+}
+
 /// The arrow scale (m/N) the file states in its `display` metadata.
 fn arrow_scale(bytes: &[u8]) -> f64 {
     let s = summary(bytes);
@@ -1241,6 +1264,15 @@ fn values_equal_the_in_memory_run() {
     let msgs = messages(&bytes);
     let topics = by_topic(&msgs);
     let m_per_n = arrow_scale(&bytes);
+    // The stated reference force is the larger of the robot's weight and its load: here the
+    // weight, Σ m · 9.81 (independent of the layout code: the URDF's masses).
+    let weight: f64 = model.links.iter().map(|l| l.mass).sum::<f64>() * 9.81;
+    assert!(weight > (2.0f64 * 2.0 + 9.0 + 16.0).sqrt());
+    let stated = display_value(&bytes, "arrow_reference_force_N");
+    assert!(
+        (stated - weight).abs() <= 1e-12 * weight,
+        "reference force {stated} N, the robot's weight {weight} N"
+    );
     let mut checked = 0usize;
     let mut lagrange_max = (0.0f64, 0.0f64);
     for (k, m) in msgs.iter().enumerate() {
@@ -1377,8 +1409,9 @@ fn values_equal_the_in_memory_run() {
             for (j, w) in r.wrenches.iter().enumerate() {
                 if w.force_world.norm() >= 1e-12 {
                     want.push(format!(
-                        "{} {:.2} N",
+                        "{} reaction on {} {:.2} N",
                         model.joints[j].name,
+                        model.links[model.joints[j].child].name,
                         w.force_world.norm()
                     ));
                 }
