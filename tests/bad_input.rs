@@ -117,6 +117,12 @@ urdf_cases! {
     link_defined_twice: "link_defined_twice.urdf" => ["link \"l1\"", "is defined twice"];
     zero_mass_nonzero_inertia: "zero_mass_nonzero_inertia.urdf" =>
         ["link \"l1\"", "has zero mass but a non-zero inertia tensor"];
+    limit_without_velocity: "limit_without_velocity.urdf" =>
+        ["joint \"j1\" (line 4)", "<limit> at line 8 has no velocity attribute"];
+    geometry_two_shapes: "geometry_two_shapes.urdf" =>
+        ["link \"l1\" (line 10)", "<geometry> at line 15 has 2 shapes"];
+    calibration_not_a_number: "calibration_not_a_number.urdf" =>
+        ["joint \"j1\" (line 4)", "<calibration rising=\"abc\"> at line 8", "must be one number"];
 }
 
 /// Every file in `tests/bad-input/` has a row in the table, and every row a file.

@@ -1,0 +1,17 @@
+<!-- BAD INPUT: the <calibration> of joint "j1" has rising="abc", not a number. -->
+<robot name="bad">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="l1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/><calibration rising="abc"/>
+  </joint>
+  <link name="l1">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+    </inertial>
+    
+  </link>
+</robot>
