@@ -108,6 +108,8 @@ fn bench_steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("chains_step");
     g.warm_up_time(Duration::from_secs(1));
     g.measurement_time(Duration::from_secs(4));
+    // 30 samples: the longest chain with passive joints takes milliseconds a step.
+    g.sample_size(30);
     for mode in [Mode::AllPrescribed, Mode::HalfPassive] {
         for n in SIZES {
             let model = chain(n);
@@ -194,12 +196,12 @@ fn best_step_us(model: &Arc<Model>, scenario: &Scenario, batches: usize, steps: 
 fn linearity(quick: bool) {
     println!();
     println!(
-        "chains: per-step cost against the number of links (fastest of {} per case; the \
-         machine's load shows in it less than in criterion's mean)",
+        "chains: per-step cost against the number of links, {}",
         if quick {
-            "1 tiny batch (quick mode: not a measurement)"
+            "one batch of 5 steps per case (quick mode: a check that it runs, not a measurement)"
         } else {
-            "15 batches of 16000/N steps"
+            "the fastest of 15 batches of about 20 ms per case (the machine's load shows in it \
+             less than in criterion's estimates)"
         }
     );
     println!(
@@ -214,7 +216,9 @@ fn linearity(quick: bool) {
             let (batches, steps) = if quick {
                 (1, 5)
             } else {
-                (15, 16000 / n as u64)
+                // Batches of about 20 ms, from a probe of 5 steps.
+                let probe = best_step_us(&model, &scenario, 1, 5) * 1e-6;
+                (15, ((0.02 / probe) as u64).clamp(5, 20_000))
             };
             let t = best_step_us(&model, &scenario, batches, steps);
             println!(

@@ -16,12 +16,14 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
 
-MUJOCO_VERSION=3.3.7   # the last 3.3 release; mujoco 4.1.0 on PyPI is a pure-Python wheel
-                       # without libmujoco.so, so it cannot be linked from C as done here
+# Pinned: mujoco 3.3.7's wheel holds libmujoco.so.3.3.7 and include/mujoco/*.h itself, which is
+# what step 2 links against. (In the 4.x line the mujoco wheel is pure Python and the native
+# library comes in a separate package, mujoco-core: another layout, not what this script expects.)
+MUJOCO_VERSION=3.3.7
 QUICK=${QUICK:-0}
 PYTHON=${PYTHON:-python3}
-VENV=${PEERS_VENV:-$ROOT/target/peers-venv}
 TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
+VENV=${PEERS_VENV:-$TARGET/peers-venv}
 OUT=$TARGET/peers
 MODELS="three_member ur5 chain_4 chain_8 chain_16 chain_32 chain_64"
 if [ "$QUICK" = 1 ]; then
