@@ -1230,16 +1230,7 @@ fn display_value(bytes: &[u8], key: &str) -> f64 {
 
 /// The arrow scale (m/N) the file states in its `display` metadata.
 fn arrow_scale(bytes: &[u8]) -> f64 {
-    let s = summary(bytes);
-    let mi = s
-        .metadata_indexes
-        .iter()
-        .find(|m| m.name == "display")
-        .expect("a display metadata record");
-    let m = mcap::read::metadata(bytes, mi).expect("the display metadata reads");
-    m.metadata["arrow_scale_m_per_N"]
-        .parse()
-        .expect("arrow_scale_m_per_N is a number")
+    display_value(bytes, "arrow_scale_m_per_N")
 }
 
 // ---------------------------------------------------------------------------------------------
