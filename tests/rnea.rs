@@ -19,6 +19,9 @@
 //!
 //! A last test counts heap allocations on this thread to show that `Rnea::compute` makes none.
 
+mod common;
+
+use common::pinocchio::{num, vec3};
 use kinetostat::analytic::SeedReference;
 use kinetostat::model::{JointKind, Model};
 use kinetostat::motion::TimeFunction;
@@ -533,23 +536,6 @@ fn double_pendulum_matches_the_closed_form() {
 
 fn pinocchio_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio")
-}
-
-fn vec3(v: &Value, what: &str) -> Vector3<f64> {
-    let a = v
-        .as_array()
-        .unwrap_or_else(|| panic!("{what} is not an array"));
-    assert_eq!(a.len(), 3, "{what} has {} components", a.len());
-    let c = |i: usize| {
-        a[i].as_f64()
-            .unwrap_or_else(|| panic!("{what}[{i}] is not a number"))
-    };
-    Vector3::new(c(0), c(1), c(2))
-}
-
-fn num(v: &Value, what: &str) -> f64 {
-    v.as_f64()
-        .unwrap_or_else(|| panic!("{what} is missing or not a number"))
 }
 
 /// Compares the RNEA with every case of a Pinocchio reference file, joint by joint name.

@@ -29,7 +29,8 @@ pub const DT: f64 = 1e-3;
 /// Error bound on |crate − Pinocchio| / max(1, |Pinocchio|), per component.
 pub const TOL: f64 = 1e-9;
 
-fn vec3(v: &Value, what: &str) -> Vector3<f64> {
+/// A JSON array of three numbers.
+pub fn vec3(v: &Value, what: &str) -> Vector3<f64> {
     let a = v
         .as_array()
         .unwrap_or_else(|| panic!("{what} is not an array"));
@@ -41,7 +42,8 @@ fn vec3(v: &Value, what: &str) -> Vector3<f64> {
     Vector3::new(c(0), c(1), c(2))
 }
 
-fn num(v: &Value, what: &str) -> f64 {
+/// A JSON number.
+pub fn num(v: &Value, what: &str) -> f64 {
     v.as_f64()
         .unwrap_or_else(|| panic!("{what} is missing or not a number"))
 }
