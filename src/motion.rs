@@ -192,7 +192,8 @@ impl TimeFunction {
             )));
         }
         check_unary_minus_power(text).map_err(err)?;
-        let expr = Expr::parse(text).map_err(|e| err(format!("does not parse: {e}")))?;
+        let spelled = lowercase_constants(text);
+        let expr = Expr::parse(&spelled).map_err(|e| err(format!("does not parse: {e}")))?;
         let vars = expr.var_names().to_vec();
         match vars.as_slice() {
             [] => {
@@ -420,5 +421,53 @@ impl TimeFunction {
             self.scale * d1 / ts,
             self.scale * d2 / (ts * ts),
         ))
+    }
+}
+
+/// `text` with the constants written in lower case, `pi` and `tau`, spelt as exmex knows them
+/// (`PI`, `TAU`); a name that merely contains them (`spin`) is left alone.
+fn lowercase_constants(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        match word.as_str() {
+            "pi" => out.push_str("PI"),
+            "tau" => out.push_str("TAU"),
+            w => out.push_str(w),
+        }
+        word.clear();
+    };
+    for c in text.chars() {
+        if c.is_alphanumeric() || c == '_' {
+            word.push(c);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod constant_tests {
+    use super::{TimeFunction, lowercase_constants};
+
+    #[test]
+    fn pi_and_tau_in_lower_case_are_the_constants() {
+        assert_eq!(
+            lowercase_constants("sin(pi*t) + tau - spin + pi2"),
+            "sin(PI*t) + TAU - spin + pi2"
+        );
+        let a = TimeFunction::parse("0.4*cos(pi*t/2)^2 + tau", "test").unwrap();
+        for t in [0.0, 0.13, 0.5, 1.7] {
+            let q = 0.4 * (std::f64::consts::PI * t / 2.0).cos().powi(2) + std::f64::consts::TAU;
+            let qd = -0.4 * std::f64::consts::PI / 2.0 * (std::f64::consts::PI * t).sin();
+            let (v, d1, _) = a.eval3(t).unwrap();
+            assert!(
+                (v - q).abs() < 1e-14 && (d1 - qd).abs() < 1e-14,
+                "{t}: {v} {d1}"
+            );
+        }
     }
 }
