@@ -189,15 +189,24 @@ proptest! {
 
     #[test]
     fn mutated_urdf_never_panics(mutations in prop::collection::vec(mutation(), 1..5)) {
-        let mut bytes = THREE_MEMBER.as_bytes().to_vec();
-        for m in &mutations {
-            apply(&mut bytes, m);
-        }
-        let text = String::from_utf8_lossy(&bytes);
-        // Ok or Err are both fine; a panic fails the property.
-        for inertia in [InertiaPolicy::Warn, InertiaPolicy::Strict, InertiaPolicy::Repair] {
-            let _ = Model::from_urdf_str_with(&text, "fuzz.urdf", &LoadOptions { inertia });
-        }
+        load_mutated(THREE_MEMBER, &mutations);
+    }
+}
+
+/// Applies `mutations` to `urdf` and loads the result under every inertia policy: Ok or Err
+/// are both fine; a panic fails the property.
+fn load_mutated(urdf: &str, mutations: &[Mutation]) {
+    let mut bytes = urdf.as_bytes().to_vec();
+    for m in mutations {
+        apply(&mut bytes, m);
+    }
+    let text = String::from_utf8_lossy(&bytes);
+    for inertia in [
+        InertiaPolicy::Warn,
+        InertiaPolicy::Strict,
+        InertiaPolicy::Repair,
+    ] {
+        let _ = Model::from_urdf_str_with(&text, "fuzz.urdf", &LoadOptions { inertia });
     }
 }
 
@@ -211,14 +220,7 @@ proptest! {
 
     #[test]
     fn mutated_published_urdf_never_panics(mutations in prop::collection::vec(mutation(), 1..5)) {
-        let mut bytes = TALOS_ARM.as_bytes().to_vec();
-        for m in &mutations {
-            apply(&mut bytes, m);
-        }
-        let text = String::from_utf8_lossy(&bytes);
-        for inertia in [InertiaPolicy::Warn, InertiaPolicy::Strict, InertiaPolicy::Repair] {
-            let _ = Model::from_urdf_str_with(&text, "fuzz.urdf", &LoadOptions { inertia });
-        }
+        load_mutated(TALOS_ARM, &mutations);
     }
 }
 
