@@ -6,8 +6,8 @@
 //! | --- | --- | --- | --- |
 //! | `/tf` | protobuf | `foxglove.FrameTransforms` | world → every link frame, frame ids = URDF link names |
 //! | `/robot` | protobuf | `foxglove.SceneUpdate` | every link's visual geometry, once, kept forever |
-//! | `/loads` | protobuf | `foxglove.SceneUpdate` | arrows: external forces (red) and joint reaction forces, scaled to the robot ([`crate::layout::ArrowScale`], stated in the `display` metadata) |
-//! | `/labels` | protobuf | `foxglove.SceneUpdate` | one text per arrow: what it is and its magnitude |
+//! | `/loads` | protobuf | `foxglove.SceneUpdate` | arrows: external forces (red) and joint reaction forces, scaled to the robot ([`crate::layout::ArrowScale`], stated in the `display` metadata); one entity per link, in that link's frame and locked to it; at the display rate ([`DEFAULT_DISPLAY_HZ`]) |
+//! | `/labels` | protobuf | `foxglove.SceneUpdate` | one text per arrow: what it is and its magnitude (same entities and rate) |
 //! | `/joint_states` | protobuf | `jointstates.JointStates` | per joint: name, position, velocity, acceleration, effort |
 //! | `/wrench/<joint>` | protobuf | `wrench.Wrench` | the reaction wrench, joint and world axes, actuation, joint-stop (`limit`) and constraint parts |
 //! | `/analytic/<joint>`, `/error/<joint>` | protobuf | `wrench.Wrench` | the reference wrench (the seed's closed form, else recursive Newton–Euler on the reference motion) and simulated − reference |
@@ -22,7 +22,8 @@
 //!
 //! The URDF file is also attached, and metadata records hold the scenario, the program version
 //! with the wrench convention, and how the scene is drawn (`display`). A layout built for the
-//! run's robot is written beside the file ([`crate::layout`]). Chunks are zstd-compressed; the summary section carries
+//! run's robot is written beside the file ([`crate::layout`]). Chunks are zstd-compressed by
+//! default (or lz4, or not: [`Compression`]); the summary section carries
 //! schema, channel, statistics, chunk, attachment and metadata indexes, so Foxglove can seek.
 //! Nothing in the file depends on the wall clock: the same inputs give the same bytes.
 
@@ -39,13 +40,64 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// The default logging rate cap (Hz): every step up to 1 kHz, decimated above.
 pub const DEFAULT_LOG_HZ: f64 = 1000.0;
 
+/// The default rate (Hz) of the display channels `/loads` and `/labels` (the arrows and their
+/// labels in the 3D view), capped at the logging rate. The arrows are drawn in their links'
+/// frames and follow them between two updates (see [`LogSetup::display_stride`]); 100 Hz is
+/// above the rate a screen redraws at in real-time playback. Every number the arrows show is
+/// on its own channel at the logging rate (`/wrench/<joint>`, and the loads in the scenario).
+pub const DEFAULT_DISPLAY_HZ: f64 = 100.0;
+
 /// Logged every `stride` steps for a target rate `hz` at step `dt` (at least every step).
 pub fn stride_for(dt: f64, hz: f64) -> usize {
     ((1.0 / (dt * hz)).round() as usize).max(1)
+}
+
+/// The display channels' stride in steps for a rate `display_hz`: the multiple of the logging
+/// `stride` nearest to `1 / (dt · display_hz)`, at least `stride` (so they are written at logged
+/// instants, never more often than the rest).
+pub fn display_stride_for(stride: usize, dt: f64, display_hz: f64) -> usize {
+    let stride = stride.max(1);
+    let k = (stride_for(dt, display_hz) as f64 / stride as f64).round() as usize;
+    k.max(1) * stride
+}
+
+/// How the file's chunks are compressed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Compression {
+    /// zstd at level 3 (the default): the smallest files; a mesh used by several links is
+    /// stored about once.
+    #[default]
+    Zstd,
+    /// LZ4: faster to write, about 40 % larger files of wrench data.
+    Lz4,
+    /// Uncompressed chunks: the fastest to write and to read, about 4.5 times the zstd size.
+    None,
+}
+
+impl Compression {
+    /// Parses `zstd`, `lz4` or `none`.
+    pub fn parse(s: &str) -> Option<Compression> {
+        match s {
+            "zstd" => Some(Compression::Zstd),
+            "lz4" => Some(Compression::Lz4),
+            "none" => Some(Compression::None),
+            _ => None,
+        }
+    }
+
+    /// The name MCAP gives it (`""` for none).
+    pub fn name(self) -> &'static str {
+        match self {
+            Compression::Zstd => "zstd",
+            Compression::Lz4 => "lz4",
+            Compression::None => "none",
+        }
+    }
 }
 
 /// The kinetostat message types (protobuf, schemas from the `foxglove` derive). They live in
@@ -54,12 +106,59 @@ pub mod messages {
     use crate::wrench::JointWrench;
     use nalgebra::Vector3;
 
-    /// A vector in a kinetostat message.
-    #[derive(foxglove::Encode, Clone, Copy, Default)]
+    /// The schema of [`Vec3`], from the derive; the derive's encoder for a nested message
+    /// builds it in a fresh `Vec` (an allocation per vector, six per wrench message), so
+    /// [`Vec3`] writes its bytes itself, straight into the message's buffer.
+    mod schema {
+        #[derive(foxglove::Encode)]
+        pub struct Vec3 {
+            pub x: f64,
+            pub y: f64,
+            pub z: f64,
+        }
+    }
+
+    /// A vector in a kinetostat message: fields 1, 2, 3 (`x`, `y`, `z`), doubles.
+    #[derive(Clone, Copy, Default)]
     pub struct Vec3 {
         pub x: f64,
         pub y: f64,
         pub z: f64,
+    }
+
+    /// Tag byte of field `n` (1 to 15) with the 64-bit wire type.
+    const fn double_tag(n: u8) -> u8 {
+        (n << 3) | 1
+    }
+
+    impl foxglove::protobuf::ProtobufField for Vec3 {
+        fn field_type() -> foxglove::prost_types::field_descriptor_proto::Type {
+            <schema::Vec3 as foxglove::protobuf::ProtobufField>::field_type()
+        }
+        fn wire_type() -> u32 {
+            <schema::Vec3 as foxglove::protobuf::ProtobufField>::wire_type()
+        }
+        fn write(&self, buf: &mut impl foxglove::bytes::BufMut) {
+            // The length, then three tagged doubles: 27 bytes, always (proto3 doubles written
+            // even when zero, as the derive does).
+            buf.put_u8(27);
+            for (n, v) in [(1, self.x), (2, self.y), (3, self.z)] {
+                buf.put_u8(double_tag(n));
+                buf.put_f64_le(v);
+            }
+        }
+        fn type_name() -> Option<String> {
+            <schema::Vec3 as foxglove::protobuf::ProtobufField>::type_name()
+        }
+        fn message_descriptor() -> Option<foxglove::prost_types::DescriptorProto> {
+            <schema::Vec3 as foxglove::protobuf::ProtobufField>::message_descriptor()
+        }
+        fn file_descriptors() -> Vec<foxglove::prost_types::FileDescriptorProto> {
+            <schema::Vec3 as foxglove::protobuf::ProtobufField>::file_descriptors()
+        }
+        fn encoded_len(&self) -> usize {
+            27
+        }
     }
 
     impl From<Vector3<f64>> for Vec3 {
@@ -256,6 +355,14 @@ pub struct LogSetup<'a> {
     pub scenario: &'a Scenario,
     /// Log every `stride` steps.
     pub stride: usize,
+    /// Write the display channels `/loads` and `/labels` every `display_stride` steps (a
+    /// multiple of `stride`: [`display_stride_for`]) and at the last instant. Their arrows are
+    /// posed in the frames of the links they act on (`frame_locked`), so between two updates
+    /// each moves with its link through `/tf`, which is written at every logged instant; only
+    /// its length and its direction in the link's frame wait for the next update.
+    pub display_stride: usize,
+    /// The chunks' compression.
+    pub compression: Compression,
     /// Whether the reference channels `/analytic/<joint>` and `/error/<joint>` are written
     /// (every run has a reference; a caller may leave them out).
     pub analytic: bool,
@@ -318,7 +425,12 @@ struct LogWriter {
     lagrange_joints: Option<(usize, usize)>,
     root_is_world: bool,
     stride: usize,
+    display_stride: usize,
     messages: u64,
+    /// The links that carry arrows (load points and joint children), in link order, and for
+    /// each link its entity in `/loads` and `/labels`.
+    scene_links: Vec<usize>,
+    scene_entity: Vec<Option<usize>>,
     /// The per-step messages, kept between steps so their strings (frame ids, joint names)
     /// and vectors are built once; each step only overwrites the numbers.
     tf_msg: fm::FrameTransforms,
@@ -344,9 +456,15 @@ impl LogWriter {
         let path = setup.path.to_path_buf();
         let file = File::create(&path)
             .map_err(|e| log_error(&path, format!("cannot create the file: {e}")))?;
+        let (comp, level) = match setup.compression {
+            Compression::Zstd => (Some(mcap::Compression::Zstd), 3),
+            // lz4's default (fast) level.
+            Compression::Lz4 => (Some(mcap::Compression::Lz4), 0),
+            Compression::None => (None, 0),
+        };
         let options = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(3)
+            .compression(comp)
+            .compression_level(level)
             .compression_threads(0)
             .chunk_size(Some(1 << 20))
             .profile("")
@@ -477,6 +595,22 @@ impl LogWriter {
                 )
             })?;
         }
+        let mut scene_entity = vec![None; model.links.len()];
+        for l in setup
+            .scenario
+            .loads
+            .iter()
+            .map(|l| l.link)
+            .chain(model.joints.iter().map(|j| j.child))
+        {
+            scene_entity[l] = Some(0);
+        }
+        let scene_links: Vec<usize> = (0..model.links.len())
+            .filter(|&l| scene_entity[l].is_some())
+            .collect();
+        for (e, &l) in scene_links.iter().enumerate() {
+            scene_entity[l] = Some(e);
+        }
         let mut log = LogWriter {
             writer,
             path: path.clone(),
@@ -507,7 +641,10 @@ impl LogWriter {
             },
             root_is_world: model.links[0].name == "world",
             stride: setup.stride.max(1),
+            display_stride: setup.display_stride.max(setup.stride.max(1)),
             messages: 0,
+            scene_links,
+            scene_entity,
             tf_msg: fm::FrameTransforms::default(),
             scene_msg: fm::SceneUpdate::default(),
             labels_msg: fm::SceneUpdate::default(),
@@ -677,13 +814,110 @@ impl LogWriter {
         self.write_raw(channel, t)
     }
 
-    /// Writes the messages of one logged instant.
+    /// Writes `/loads` and `/labels` for one instant: per link that carries arrows, one entity
+    /// in that link's frame, locked to it, holding the link's arrows (its loads, then the
+    /// reaction force of the joint whose child it is) and their labels. An entity is written
+    /// empty when its link has nothing to draw, so an arrow that vanishes is cleared.
+    fn log_scene(&mut self, r: &StepResult) -> Result<()> {
+        let t = r.time;
+        let ts = stamp(t);
+        let mut scene = std::mem::take(&mut self.scene_msg);
+        let mut labels = std::mem::take(&mut self.labels_msg);
+        if scene.entities.is_empty() {
+            for &l in &self.scene_links {
+                let name = &self.link_names[l];
+                let entity = |kind: &str| fm::SceneEntity {
+                    frame_id: name.clone(),
+                    id: format!("{kind}/{name}"),
+                    frame_locked: true,
+                    ..Default::default()
+                };
+                scene.entities.push(entity("loads"));
+                labels.entities.push(entity("labels"));
+            }
+        }
+        for e in scene.entities.iter_mut().chain(labels.entities.iter_mut()) {
+            e.timestamp = Some(ts);
+            e.arrows.clear();
+            e.texts.clear();
+        }
+        let scale = self.arrows;
+        // A label sits beside its arrow's middle (the tips of a robot's reaction arrows crowd
+        // together: they all carry the weight above); found in world axes (beside, seen from
+        // a horizontal line of sight), then expressed in the link's frame.
+        let tip = |at: &Vector3<f64>, f: &Vector3<f64>| {
+            let side = f.cross(&Vector3::z());
+            let side = if side.norm() > 1e-9 * f.norm() {
+                side.normalize()
+            } else {
+                Vector3::x()
+            };
+            at + f * (0.5 * scale.m_per_n) + side * scale.head_diameter
+        };
+        // In link `l`'s frame: a point and a vector given in world axes.
+        let local = |l: usize, p: &Vector3<f64>, v: &Vector3<f64>| {
+            let pose = &r.link_poses[l];
+            (
+                pose.inverse_transform_point(&(*p).into()).coords,
+                pose.rotation.inverse_transform_vector(v),
+            )
+        };
+        for (k, l) in r.loads.iter().enumerate() {
+            let e = self.scene_entity[l.link].expect("every load's link has an entity");
+            let (at, f) = local(l.link, &l.point, &l.force);
+            if let Some(a) = arrow(&at, &f, LOAD_COLOR, &scale) {
+                scene.entities[e].arrows.push(a);
+                let (text_at, _) = local(l.link, &tip(&l.point, &l.force), &l.force);
+                labels.entities[e].texts.push(label(
+                    &text_at,
+                    format!(
+                        "load {} on {} {:.2} N",
+                        k + 1,
+                        self.link_names[l.link],
+                        l.force.norm()
+                    ),
+                    LOAD_COLOR,
+                ));
+            }
+        }
+        for (k, w) in r.wrenches.iter().enumerate() {
+            let child = self.joint_child[k];
+            let e = self.scene_entity[child].expect("every joint's child has an entity");
+            let origin = r.link_poses[child].translation.vector;
+            let (at, f) = local(child, &origin, &w.force_world);
+            if let Some(a) = arrow(&at, &f, joint_color(k), &scale) {
+                scene.entities[e].arrows.push(a);
+                let (text_at, _) = local(child, &tip(&origin, &w.force_world), &f);
+                labels.entities[e].texts.push(label(
+                    &text_at,
+                    format!(
+                        "{} reaction on {} {:.2} N",
+                        self.joints[k].2,
+                        self.link_names[child],
+                        w.force_world.norm()
+                    ),
+                    joint_color(k),
+                ));
+            }
+        }
+        let loads = self.channels.loads;
+        let written = self.write_proto(loads, t, &scene);
+        self.scene_msg = scene;
+        written?;
+        let ch = self.channels.labels;
+        let written = self.write_proto(ch, t, &labels);
+        self.labels_msg = labels;
+        written
+    }
+
+    /// Writes the messages of one logged instant (`scene`: with the display channels).
     fn log(
         &mut self,
         r: &StepResult,
         reference: Option<&[JointWrench]>,
         motion: Option<&[crate::sim::JointState]>,
         lagrange: Option<(f64, f64)>,
+        scene: bool,
     ) -> Result<()> {
         let t = r.time;
         // /tf
@@ -714,85 +948,9 @@ impl LogWriter {
         let written = self.write_proto(tf, t, &tf_msg);
         self.tf_msg = tf_msg;
         written?;
-        // /loads
-        let mut scene = std::mem::take(&mut self.scene_msg);
-        if scene.entities.is_empty() {
-            scene.entities.push(fm::SceneEntity {
-                timestamp: None,
-                frame_id: "world".into(),
-                id: "loads".into(),
-                lifetime: None,
-                frame_locked: false,
-                ..Default::default()
-            });
+        if scene {
+            self.log_scene(r)?;
         }
-        let entity = &mut scene.entities[0];
-        entity.timestamp = Some(ts);
-        let mut labels = std::mem::take(&mut self.labels_msg);
-        if labels.entities.is_empty() {
-            labels.entities.push(fm::SceneEntity {
-                frame_id: "world".into(),
-                id: "labels".into(),
-                ..Default::default()
-            });
-        }
-        let texts = &mut labels.entities[0];
-        texts.timestamp = Some(ts);
-        texts.texts.clear();
-        let arrows = &mut entity.arrows;
-        arrows.clear();
-        let scale = self.arrows;
-        // A label sits beside its arrow's middle (the tips of a robot's reaction arrows crowd
-        // together: they all carry the weight above).
-        let tip = |at: &Vector3<f64>, f: &Vector3<f64>| {
-            let side = f.cross(&Vector3::z());
-            let side = if side.norm() > 1e-9 * f.norm() {
-                side.normalize()
-            } else {
-                Vector3::x()
-            };
-            at + f * (0.5 * scale.m_per_n) + side * scale.head_diameter
-        };
-        for (k, l) in r.loads.iter().enumerate() {
-            if let Some(a) = arrow(&l.point, &l.force, LOAD_COLOR, &scale) {
-                arrows.push(a);
-                texts.texts.push(label(
-                    &tip(&l.point, &l.force),
-                    format!(
-                        "load {} on {} {:.2} N",
-                        k + 1,
-                        self.link_names[l.link],
-                        l.force.norm()
-                    ),
-                    LOAD_COLOR,
-                ));
-            }
-        }
-        for (k, w) in r.wrenches.iter().enumerate() {
-            let child = self.joint_child[k];
-            let at = r.link_poses[child].translation.vector;
-            if let Some(a) = arrow(&at, &w.force_world, joint_color(k), &scale) {
-                arrows.push(a);
-                texts.texts.push(label(
-                    &tip(&at, &w.force_world),
-                    format!(
-                        "{} reaction on {} {:.2} N",
-                        self.joints[k].2,
-                        self.link_names[child],
-                        w.force_world.norm()
-                    ),
-                    joint_color(k),
-                ));
-            }
-        }
-        let loads = self.channels.loads;
-        let written = self.write_proto(loads, t, &scene);
-        self.scene_msg = scene;
-        written?;
-        let ch = self.channels.labels;
-        let written = self.write_proto(ch, t, &labels);
-        self.labels_msg = labels;
-        written?;
         // /joint_states
         let mut joints_msg =
             std::mem::replace(&mut self.joints_msg, JointStates { joints: Vec::new() });
@@ -904,6 +1062,8 @@ struct Item {
     motion: Vec<crate::sim::JointState>,
     has_motion: bool,
     lagrange: Option<(f64, f64)>,
+    /// With `/loads` and `/labels`.
+    scene: bool,
 }
 
 /// Logged instants travel to the writer thread in batches of this many (one wake-up of the
@@ -921,6 +1081,10 @@ struct Batch {
     used: usize,
 }
 
+/// What the writer thread ends with: the first error met while logging, and the finished
+/// file's message count with the thread's CPU time (or the error finishing it).
+type WriterOutcome = (Option<Error>, Result<(u64, Option<Duration>)>);
+
 /// An MCAP file being written.
 ///
 /// The file is set up (schemas, channels, robot, description, attachment, metadata) when it is
@@ -933,11 +1097,12 @@ pub struct RunLog {
     tx: Option<std::sync::mpsc::SyncSender<Batch>>,
     back: std::sync::mpsc::Receiver<Batch>,
     batch: Batch,
-    handle: Option<std::thread::JoinHandle<(Option<Error>, Result<u64>)>>,
+    handle: Option<std::thread::JoinHandle<WriterOutcome>>,
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     failure: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     path: PathBuf,
     stride: usize,
+    display_stride: usize,
     /// Warnings found while setting up the file (missing meshes, ...).
     pub warnings: Vec<String>,
 }
@@ -951,7 +1116,8 @@ impl RunLog {
         use std::sync::atomic::{AtomicBool, Ordering};
         use std::sync::{Arc, Mutex, mpsc};
         let mut w = LogWriter::create(setup, lagrange)?;
-        let (path, stride, warnings) = (w.path.clone(), w.stride, std::mem::take(&mut w.warnings));
+        let (path, stride, display_stride) = (w.path.clone(), w.stride, w.display_stride);
+        let warnings = std::mem::take(&mut w.warnings);
         let (tx, rx) = mpsc::sync_channel::<Batch>(QUEUE);
         let (back_tx, back) = mpsc::channel::<Batch>();
         let failed = Arc::new(AtomicBool::new(false));
@@ -968,7 +1134,8 @@ impl RunLog {
                         }
                         let reference = item.has_reference.then_some(&item.reference[..]);
                         let motion = item.has_motion.then_some(&item.motion[..]);
-                        if let Err(e) = w.log(&item.r, reference, motion, item.lagrange) {
+                        if let Err(e) = w.log(&item.r, reference, motion, item.lagrange, item.scene)
+                        {
                             if let Ok(mut m) = f2.lock() {
                                 *m = Some(match &e {
                                     Error::Log { message, .. } => message.clone(),
@@ -982,7 +1149,11 @@ impl RunLog {
                     // Hand the buffers back; the run may have ended, then they are dropped.
                     let _ = back_tx.send(batch);
                 }
-                (first_error, w.finish())
+                let finished = w.finish();
+                (
+                    first_error,
+                    finished.map(|messages| (messages, thread_cpu_time())),
+                )
             })
             .map_err(|e| log_error(&path, format!("cannot start the writer thread: {e}")))?;
         Ok(RunLog {
@@ -994,6 +1165,7 @@ impl RunLog {
             failure,
             path,
             stride,
+            display_stride,
             warnings,
         })
     }
@@ -1053,6 +1225,7 @@ impl RunLog {
         it.motion.clear();
         it.motion.extend_from_slice(motion.unwrap_or(&[]));
         it.lagrange = lagrange;
+        it.scene = last || r.step.is_multiple_of(self.display_stride);
         if self.batch.used == BATCH {
             self.send_batch()?;
         }
@@ -1074,9 +1247,9 @@ impl RunLog {
     }
 
     /// Waits for the writer, finishes the file (summary, indexes) and returns the number of
-    /// messages written; a write error met on the way is returned instead (the file is still
-    /// finished, holding everything written before it).
-    pub fn finish(mut self) -> Result<u64> {
+    /// messages written and the writer thread's CPU time; a write error met on the way is
+    /// returned instead (the file is still finished, holding everything written before it).
+    pub fn finish(mut self) -> Result<(u64, Option<Duration>)> {
         let sent = self.send_batch();
         drop(self.tx.take());
         let handle = self.handle.take().expect("finish is called once");
@@ -1107,6 +1280,25 @@ impl Drop for RunLog {
     }
 }
 
+/// The CPU time the calling thread has used since it started (`None` where the platform does
+/// not say).
+fn thread_cpu_time() -> Option<Duration> {
+    #[cfg(unix)]
+    {
+        let mut ts = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
+        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+        (rc == 0).then(|| Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
+}
+
 fn log_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Log {
         path: path.to_path_buf(),
@@ -1129,6 +1321,11 @@ fn scenario_metadata(
         format!("{} {} {}", sc.gravity.x, sc.gravity.y, sc.gravity.z),
     );
     scenario.insert("log_stride_steps".into(), format!("{}", setup.stride));
+    scenario.insert(
+        "display_stride_steps".into(),
+        format!("{}", setup.display_stride.max(setup.stride)),
+    );
+    scenario.insert("compression".into(), setup.compression.name().into());
     for (j, d) in sc.drives.iter().enumerate() {
         let name = &model.joints[j].name;
         let text = match d {
@@ -1172,7 +1369,7 @@ fn scenario_metadata(
     );
     display.insert(
         "arrows".into(),
-        "/loads: each external force (red) at its point, and each joint's reaction force on its child link at the joint, in world axes; an arrow's length (shaft and head) is |F| times arrow_scale_m_per_N, which draws the larger of the robot's weight and its largest external load as long as half the robot's box diagonal. /labels: what each arrow is and its magnitude".into(),
+        "/loads: each external force (red) at its point, and each joint's reaction force on its child link at the joint; an arrow's length (shaft and head) is |F| times arrow_scale_m_per_N, which draws the larger of the robot's weight and its largest external load as long as half the robot's box diagonal. /labels: what each arrow is and its magnitude. Both are written every display_stride_steps steps (scenario metadata) and at the end, as one entity per link in that link's frame, locked to it, so an arrow moves with its link between two updates".into(),
     );
     display.insert(
         "links".into(),

@@ -56,8 +56,17 @@ enum Command {
         /// Logging rate in Hz (default: every step up to 1 kHz, then decimated to 1 kHz).
         #[arg(long, value_name = "HZ")]
         log_hz: Option<f64>,
+        /// Rate in Hz of the 3D view's arrows and labels (/loads, /labels), drawn in their links'
+        /// frames so they move with them in between (default: 100 Hz, capped at the logging
+        /// rate; every number they show is on its own channel at the logging rate).
+        #[arg(long, value_name = "HZ")]
+        display_hz: Option<f64>,
+        /// Compression of the log's chunks: zstd (default, smallest), lz4 (faster to write,
+        /// larger), none.
+        #[arg(long, value_name = "KIND", value_parser = ["zstd", "lz4", "none"])]
+        compression: Option<String>,
         /// Do not write a log.
-        #[arg(long, conflicts_with_all = ["out", "log_hz"])]
+        #[arg(long, conflicts_with_all = ["out", "log_hz", "display_hz", "compression"])]
         no_log: bool,
         /// Write plots (SVG and PNG) of every joint's effort and constraint components into DIR.
         #[arg(long, value_name = "DIR")]
@@ -230,6 +239,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             load,
             out,
             log_hz,
+            display_hz,
+            compression,
             no_log,
             package_path,
             no_meshes,
@@ -271,6 +282,12 @@ fn run(cli: Cli) -> Result<(), Error> {
             let logging = !no_log && file_log.enabled.unwrap_or(true);
             let out = out.or(file_log.out.clone());
             let log_hz = log_hz.or(file_log.hz);
+            let display_hz = display_hz.or(file_log.display_hz);
+            // Both were checked: clap's value list, the scenario file's reader.
+            let compression = compression
+                .or(file_log.compression.clone())
+                .and_then(|name| kinetostat::log::Compression::parse(&name))
+                .unwrap_or_default();
             let package_path = packages;
             let reaction_joint = match reaction_joint.or(file_log.reaction_joint.clone()) {
                 Some(name) => Some(model.require_joint(&name, "--reaction-joint")?),
@@ -283,6 +300,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                 meshes: !no_meshes && file_log.meshes.unwrap_or(true),
                 layout: true,
                 reaction_joint,
+                display_hz,
+                compression,
             });
             let log_path = log.as_ref().map(|l| l.path.clone());
             let interrupted = Arc::new(AtomicBool::new(false));

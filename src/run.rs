@@ -156,6 +156,27 @@ pub struct LogOptions {
     pub layout: bool,
     /// The joint whose reaction components the layout plots (default: the base weld).
     pub reaction_joint: Option<usize>,
+    /// Rate (Hz) of the display channels `/loads` and `/labels`; `None` is
+    /// [`crate::log::DEFAULT_DISPLAY_HZ`], capped at the logging rate.
+    pub display_hz: Option<f64>,
+    /// The chunks' compression (default zstd).
+    pub compression: crate::log::Compression,
+}
+
+impl LogOptions {
+    /// Logging to `path` with every other setting at its default.
+    pub fn new(path: impl Into<std::path::PathBuf>) -> LogOptions {
+        LogOptions {
+            path: path.into(),
+            hz: None,
+            package_paths: Vec::new(),
+            meshes: true,
+            layout: false,
+            reaction_joint: None,
+            display_hz: None,
+            compression: crate::log::Compression::default(),
+        }
+    }
 }
 
 /// Options of a run besides the model and the scenario.
@@ -182,6 +203,10 @@ pub struct RunOptions<'a> {
 pub struct LogSummary {
     pub path: std::path::PathBuf,
     pub messages: u64,
+    /// CPU time the writer thread spent building, encoding, compressing and writing the
+    /// logged instants and finishing the file (the setup before the first instant is done on
+    /// the caller's thread and not counted); `None` where the platform cannot measure it.
+    pub writer_cpu: Option<std::time::Duration>,
     pub warnings: Vec<String>,
 }
 
@@ -228,11 +253,21 @@ pub fn simulate_with(
                     format!("the logging rate must be a positive number of Hz, got {hz}"),
                 ));
             }
+            let display_hz = lo.display_hz.unwrap_or(crate::log::DEFAULT_DISPLAY_HZ);
+            if !display_hz.is_finite() || display_hz <= 0.0 {
+                return Err(Error::scenario(
+                    "--display-hz",
+                    format!("the display rate must be a positive number of Hz, got {display_hz}"),
+                ));
+            }
+            let stride = crate::log::stride_for(dt, hz);
             let setup = crate::log::LogSetup {
                 path: &lo.path,
                 model: &model,
                 scenario: sim.scenario(),
-                stride: crate::log::stride_for(dt, hz),
+                stride,
+                display_stride: crate::log::display_stride_for(stride, dt, display_hz),
+                compression: lo.compression,
                 analytic: use_reference,
                 motion: reference.motion().is_some(),
                 package_paths: &lo.package_paths,
@@ -340,9 +375,10 @@ pub fn simulate_with(
             let warnings = l.warnings.clone();
             let finished = l.finish();
             match (&outcome, finished) {
-                (_, Ok(messages)) => Some(LogSummary {
+                (_, Ok((messages, writer_cpu))) => Some(LogSummary {
                     path,
                     messages,
+                    writer_cpu,
                     warnings,
                 }),
                 (Ok(()), Err(e)) => return Err(e),

@@ -29,6 +29,8 @@
 //! hz = 1000
 //! enabled = true
 //! meshes = true                        # embed mesh files; false: file:// URLs of this machine
+//! display_hz = 100                     # the 3D view's arrows and labels (capped at hz)
+//! compression = "zstd"                 # or "lz4" (faster to write), "none"
 //! ```
 //!
 //! Joints a scenario does not mention are held still: at zero, or at the nearest limit where
@@ -89,6 +91,10 @@ pub struct LogSpec {
     pub meshes: Option<bool>,
     /// The joint whose reaction components the run's layout plots (default: the base weld).
     pub reaction_joint: Option<String>,
+    /// Rate (Hz) of the 3D view's arrows and labels (default 100, capped at `hz`).
+    pub display_hz: Option<f64>,
+    /// Chunk compression: `"zstd"` (default), `"lz4"` or `"none"`.
+    pub compression: Option<String>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -403,11 +409,30 @@ impl ScenarioFile {
             },
             other => other,
         })?;
+        let log = spec.log.unwrap_or_default();
+        for (key, v) in [("hz", log.hz), ("display_hz", log.display_hz)] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(Error::scenario(
+                    format!("{name}: [log] {key}"),
+                    format!("must be a positive number of Hz, got {v}"),
+                ));
+            }
+        }
+        if let Some(c) = &log.compression
+            && crate::log::Compression::parse(c).is_none()
+        {
+            return Err(Error::scenario(
+                format!("{name}: [log] compression"),
+                format!("\"{c}\" is not one of \"zstd\", \"lz4\", \"none\""),
+            ));
+        }
         Ok(ScenarioFile {
             model,
             scenario: s,
             report_times: spec.report_times.unwrap_or_default(),
-            log: spec.log.unwrap_or_default(),
+            log,
             package_paths: spec
                 .package_paths
                 .unwrap_or_default()

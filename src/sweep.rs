@@ -675,6 +675,8 @@ impl Sweep {
                 meshes: true,
                 layout: false,
                 reaction_joint: None,
+                display_hz: None,
+                compression: Default::default(),
             }),
             ..Default::default()
         };

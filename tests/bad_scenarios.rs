@@ -230,6 +230,10 @@ scenario_cases! {
     robot_missing: Read "robot_missing.toml" names "no_such_robot.urdf" =>
         ["cannot read the file"];
     expression_overflows_the_stack: CliOnly "expression_overflows_the_stack.toml" => [];
+    log_compression_unknown: Read "log_compression_unknown.toml" =>
+        ["[log] compression", "\"gzip\" is not one of \"zstd\", \"lz4\", \"none\""];
+    log_display_hz_zero: Read "log_display_hz_zero.toml" =>
+        ["[log] display_hz", "must be a positive number of Hz, got 0"];
 }
 
 fn files_on_disk() -> Vec<String> {

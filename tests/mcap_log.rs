@@ -81,6 +81,8 @@ fn run_logged(
                 meshes: true,
                 layout: true,
                 reaction_joint: None,
+                display_hz: None,
+                compression: Default::default(),
             }),
             interrupt,
             // Whatever else a run can do (off).
@@ -144,9 +146,27 @@ fn in_memory(model: &Model, sc: &Scenario) -> BTreeMap<u64, StepResult> {
 
 const JOINTS: [&str; 4] = ["weld", "joint_a", "joint_b", "joint_d"];
 
-/// Topics written once per logged step for the seed run (18 of them).
+/// The display topics, written at the display rate (100 Hz by default, never more often than
+/// the logging rate) and at the last instant.
+const DISPLAY_TOPICS: [&str; 2] = ["/loads", "/labels"];
+
+/// Log times (ns) of the display channels of a run of `steps` steps at `dt` whose display
+/// stride is `every` steps: the multiples of `every`, then the last step if it is not one
+/// (`last`: the run reached its end; a failed or interrupted run has no last instant).
+fn display_times(dt: f64, steps: u64, every: u64, last: bool) -> Vec<u64> {
+    let mut t: Vec<u64> = (0..=steps)
+        .filter(|n| n % every == 0)
+        .map(|n| ns(n as f64 * dt))
+        .collect();
+    if last && !steps.is_multiple_of(every) {
+        t.push(ns(steps as f64 * dt));
+    }
+    t
+}
+
+/// Topics written once per logged step for the seed run (16 of them).
 fn per_step_topics() -> Vec<String> {
-    let mut t: Vec<String> = ["/tf", "/loads", "/labels", "/joint_states"]
+    let mut t: Vec<String> = ["/tf", "/joint_states"]
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -451,7 +471,8 @@ fn summary_statistics_and_indexes() {
     let s = summary(&bytes);
     let per_step = per_step_topics().len() as u64;
     let steps_logged = 501u64;
-    let expected_messages = per_step * steps_logged + 2;
+    // The display channels at 100 Hz: 51 instants.
+    let expected_messages = per_step * steps_logged + 2 * 51 + 2;
     println!(
         "seed run log {path:?}: {} bytes, {} messages, {} chunks",
         bytes.len(),
@@ -460,7 +481,7 @@ fn summary_statistics_and_indexes() {
     );
     assert_eq!(
         log.messages, expected_messages,
-        "LogSummary.messages: {per_step} per-step channels × 501 steps + /robot + /robot_description"
+        "LogSummary.messages: {per_step} per-step channels × 501 steps + 2 display channels × 51 + /robot + /robot_description"
     );
     assert!(log.warnings.is_empty(), "warnings: {:?}", log.warnings);
 
@@ -1130,7 +1151,19 @@ fn decode_all(bytes: &[u8]) -> BTreeMap<String, Vec<u64>> {
     times
 }
 
-fn check_counts(times: &BTreeMap<String, Vec<u64>>, expect_ns: &[u64], what: &str) {
+fn check_counts(
+    times: &BTreeMap<String, Vec<u64>>,
+    expect_ns: &[u64],
+    display_ns: &[u64],
+    what: &str,
+) {
+    for topic in DISPLAY_TOPICS {
+        assert_eq!(
+            times[topic].as_slice(),
+            display_ns,
+            "{what}: {topic} log times (the display rate)"
+        );
+    }
     for topic in per_step_topics() {
         let t = &times[&topic];
         assert_eq!(
@@ -1157,7 +1190,9 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     let (p1, bytes, _) = seed_file("counts-default", None);
     let times = decode_all(&bytes);
     let want: Vec<u64> = (0..=500u64).map(|k| k * 1_000_000).collect();
-    check_counts(&times, &want, "default rate");
+    // The display channels at 100 Hz: every 100th step.
+    let display: Vec<u64> = (0..=50u64).map(|k| k * 10_000_000).collect();
+    check_counts(&times, &want, &display, "default rate");
     println!(
         "default: {} per step channel, {} bytes; every message decodes with its channel's schema",
         times["/tf"].len(),
@@ -1168,7 +1203,7 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     let (p2, bytes, log) = seed_file("counts-100hz", Some(100.0));
     let times = decode_all(&bytes);
     let want: Vec<u64> = (0..=50u64).map(|k| k * 10_000_000).collect();
-    check_counts(&times, &want, "100 Hz");
+    check_counts(&times, &want, &want, "100 Hz");
     assert_eq!(log.messages, 51 * 18 + 2, "100 Hz: LogSummary.messages");
     println!(
         "100 Hz: {} per step channel, {} bytes",
@@ -1181,7 +1216,10 @@ fn every_message_decodes_and_counts_follow_the_rate() {
     let times = decode_all(&bytes);
     let mut want: Vec<u64> = (0..=151u64).map(|k| ns(k as f64 * 33.0 * 1e-4)).collect();
     want.push(500_000_000);
-    check_counts(&times, &want, "300 Hz");
+    // Display: 100 steps is 3.03 log strides, so every 3 · 33 = 99 steps, and the last.
+    let display = display_times(1e-4, 5000, 99, true);
+    assert_eq!(display.len(), 52);
+    check_counts(&times, &want, &display, "300 Hz");
     println!("300 Hz: {} per step channel", times["/tf"].len());
 
     // Every step at dt = 3e-4: n·dt·1e9 falls just below a whole number of ns at many steps
@@ -1200,7 +1238,10 @@ fn every_message_decodes_and_counts_follow_the_rate() {
         truncated > 0,
         "this case must have instants where rounding matters"
     );
-    check_counts(&times, &want, "dt = 3e-4, every step");
+    // Display: 100 Hz at dt = 3e-4 is every round(33.3) = 33 steps, and the last (100).
+    let display = display_times(dt, 100, 33, true);
+    assert_eq!(display.len(), 5);
+    check_counts(&times, &want, &display, "dt = 3e-4, every step");
     for m in messages(&bytes).iter().filter(|m| m.channel.topic == "/tf") {
         let tf = fm::FrameTransforms::decode(&m.data[..]).unwrap();
         for t in &tf.transforms {
@@ -1317,97 +1358,93 @@ fn values_equal_the_in_memory_run() {
                 same_value(&format!("{what} rotation.z"), q.z, p.rotation.k);
                 same_value(&format!("{what} rotation.w"), q.w, p.rotation.w);
             }
-        } else if topic == "/loads" {
+        } else if topic == "/loads" || topic == "/labels" {
+            // One entity per link that carries arrows (the load's link and every joint's
+            // child), in link order, in that link's frame and locked to it; in each, the
+            // link's loads first, then the reaction force of the joint whose child it is.
             let su = fm::SceneUpdate::decode(&m.data[..]).unwrap();
-            assert_eq!(su.entities.len(), 1, "{at}: one entity");
-            let e = &su.entities[0];
-            assert_eq!(e.frame_id, "world", "{at}: loads frame");
-            let strong = r
-                .wrenches
+            let kind = &topic[1..];
+            let mut links: Vec<usize> = model.joints.iter().map(|j| j.child).collect();
+            links.extend(r.loads.iter().map(|l| l.link));
+            links.sort_unstable();
+            links.dedup();
+            let names: Vec<&str> = su.entities.iter().map(|e| e.frame_id.as_str()).collect();
+            let want: Vec<&str> = links
                 .iter()
-                .filter(|w| w.force_world.norm() >= 1e-12)
-                .count();
-            assert_eq!(
-                e.arrows.len(),
-                r.loads.len() + strong,
-                "{at}: one arrow per load and per joint reaction"
-            );
-            // The external force at D, first.
-            let ar = &e.arrows[0];
-            let pose = ar.pose.as_ref().unwrap();
-            let pos = pose.position.as_ref().unwrap();
-            same3_value(
-                &format!("{at}: load arrow origin"),
-                Vector3::new(pos.x, pos.y, pos.z),
-                r.loads[0].point,
-            );
-            let f = r.loads[0].force;
-            let len = ar.shaft_length + ar.head_length;
-            assert!(
-                (len - f.norm() * m_per_n).abs() < 1e-12,
-                "{at}: load arrow length {len} for |F| = {}",
-                f.norm()
-            );
-            let o = pose.orientation.as_ref().unwrap();
-            let dir =
-                UnitQuaternion::new_normalize(Quaternion::new(o.w, o.x, o.y, o.z)) * Vector3::x();
-            assert!(
-                (dir - f.normalize()).amax() < 1e-12,
-                "{at}: load arrow points along {dir:?}, not along F"
-            );
-            // Then each joint's reaction force, drawn at its child link's origin.
-            let mut rest = e.arrows[r.loads.len()..].iter();
-            for (j, w) in r.wrenches.iter().enumerate() {
-                if w.force_world.norm() < 1e-12 {
-                    continue;
-                }
-                let ar = rest.next().unwrap();
-                let pose = ar.pose.as_ref().unwrap();
-                let pos = pose.position.as_ref().unwrap();
-                let name = &model.joints[j].name;
-                same3_value(
-                    &format!("{at}: {name} reaction arrow origin"),
-                    Vector3::new(pos.x, pos.y, pos.z),
-                    r.link_poses[model.joints[j].child].translation.vector,
-                );
-                let len = ar.shaft_length + ar.head_length;
-                assert!(
-                    (len - w.force_world.norm() * m_per_n).abs() < 1e-12,
-                    "{at}: {name} reaction arrow length {len} for |F| = {}",
-                    w.force_world.norm()
-                );
-                let o = pose.orientation.as_ref().unwrap();
-                let dir = UnitQuaternion::new_normalize(Quaternion::new(o.w, o.x, o.y, o.z))
-                    * Vector3::x();
-                assert!(
-                    (dir - w.force_world.normalize()).amax() < 1e-12,
-                    "{at}: {name} reaction arrow points along {dir:?}, not along its force"
-                );
-            }
-        } else if topic == "/labels" {
-            // One label per arrow, in the same order: what it is and its magnitude.
-            let su = fm::SceneUpdate::decode(&m.data[..]).unwrap();
-            let texts: Vec<&str> = su.entities[0]
-                .texts
-                .iter()
-                .map(|t| t.text.as_str())
+                .map(|&l| model.links[l].name.as_str())
                 .collect();
-            let mut want = vec![format!(
-                "load 1 on {} {:.2} N",
-                model.links[r.loads[0].link].name,
-                r.loads[0].force.norm()
-            )];
-            for (j, w) in r.wrenches.iter().enumerate() {
-                if w.force_world.norm() >= 1e-12 {
-                    want.push(format!(
-                        "{} reaction on {} {:.2} N",
-                        model.joints[j].name,
-                        model.links[model.joints[j].child].name,
-                        w.force_world.norm()
+            assert_eq!(names, want, "{at}: one entity per link carrying arrows");
+            for (e, &l) in su.entities.iter().zip(&links) {
+                assert!(e.frame_locked, "{at}: entity {} must follow its link", e.id);
+                assert_eq!(
+                    e.id,
+                    format!("{kind}/{}", model.links[l].name),
+                    "{at}: entity id"
+                );
+                let ts = e.timestamp.expect("an entity without timestamp");
+                assert_eq!(
+                    ts.sec() as u64 * 1_000_000_000 + ts.nsec() as u64,
+                    m.log_time,
+                    "{at}: entity timestamp"
+                );
+                // What this link should carry: (world point, world force, label).
+                let mut expect: Vec<(Vector3<f64>, Vector3<f64>, String)> = Vec::new();
+                for (k, ld) in r.loads.iter().enumerate().filter(|(_, ld)| ld.link == l) {
+                    expect.push((
+                        ld.point,
+                        ld.force,
+                        format!(
+                            "load {} on {} {:.2} N",
+                            k + 1,
+                            model.links[l].name,
+                            ld.force.norm()
+                        ),
                     ));
                 }
+                for (j, w) in r.wrenches.iter().enumerate() {
+                    if model.joints[j].child == l && w.force_world.norm() >= 1e-12 {
+                        expect.push((
+                            r.link_poses[l].translation.vector,
+                            w.force_world,
+                            format!(
+                                "{} reaction on {} {:.2} N",
+                                model.joints[j].name,
+                                model.links[l].name,
+                                w.force_world.norm()
+                            ),
+                        ));
+                    }
+                }
+                let pose = &r.link_poses[l];
+                let what = format!("{at}: {}", e.id);
+                if kind == "labels" {
+                    let texts: Vec<&str> = e.texts.iter().map(|t| t.text.as_str()).collect();
+                    let want: Vec<&str> = expect.iter().map(|x| x.2.as_str()).collect();
+                    assert_eq!(texts, want, "{what}: labels");
+                    continue;
+                }
+                assert_eq!(e.arrows.len(), expect.len(), "{what}: arrows");
+                for (ar, (p, f, name)) in e.arrows.iter().zip(&expect) {
+                    let ap = ar.pose.as_ref().unwrap();
+                    let pos = ap.position.as_ref().unwrap();
+                    // The arrow's origin and direction, taken to world axes by the link pose.
+                    let origin = pose * nalgebra::Point3::new(pos.x, pos.y, pos.z);
+                    same3_value(&format!("{what}: {name} arrow origin"), origin.coords, *p);
+                    let len = ar.shaft_length + ar.head_length;
+                    assert!(
+                        (len - f.norm() * m_per_n).abs() < 1e-12,
+                        "{what}: {name} arrow length {len} for |F| = {}",
+                        f.norm()
+                    );
+                    let o = ap.orientation.as_ref().unwrap();
+                    let local = UnitQuaternion::new_normalize(Quaternion::new(o.w, o.x, o.y, o.z));
+                    let dir = pose.rotation * local * Vector3::x();
+                    assert!(
+                        (dir - f.normalize()).amax() < 1e-12,
+                        "{what}: {name} arrow points along {dir:?}, not along its force"
+                    );
+                }
             }
-            assert_eq!(texts, want, "{at}: labels");
         } else if topic == "/joint_states" {
             let v = decode_pb(&descs[&m.channel.schema.as_ref().unwrap().id], &m.data, &at);
             let joints = list_of(&v, "joints", &at);
@@ -1533,7 +1570,11 @@ fn values_equal_the_in_memory_run() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 501 * 18, "per-step messages checked");
+    assert_eq!(
+        checked,
+        501 * 16 + 51 * 2,
+        "messages checked: 16 per logged instant, 2 display channels at 100 Hz"
+    );
 
     // The once-only channels.
     let desc = topics["/robot_description"][0];
@@ -1740,11 +1781,14 @@ fn a_run_failing_part_way_leaves_a_readable_file() {
     let want: Vec<u64> = (0..delivered_expected as u64)
         .map(|k| ns(k as f64 * dt))
         .collect();
-    check_counts(&times, &want, "failed run");
+    // Display at 100 Hz: steps 0, 100 and 200; the run never reached a last instant.
+    let display = display_times(dt, delivered_expected as u64 - 1, 100, false);
+    assert_eq!(display, [0, 10_000_000, 20_000_000]);
+    check_counts(&times, &want, &display, "failed run");
     let st = s.stats.as_ref().expect("statistics");
     assert_eq!(
         st.message_count,
-        18 * delivered_expected as u64 + 2,
+        16 * delivered_expected as u64 + 2 * 3 + 2,
         "message count"
     );
     assert_eq!(
@@ -1778,7 +1822,7 @@ fn an_interrupted_run_leaves_a_readable_file() {
     let s = summary(&bytes);
     // The flag is checked before step 0 is logged: no per-step message at all.
     let times = decode_all(&bytes);
-    check_counts(&times, &[], "interrupted run");
+    check_counts(&times, &[], &[], "interrupted run");
     let st = s.stats.as_ref().expect("statistics");
     assert_eq!(st.message_count, 2, "only /robot and /robot_description");
     assert_eq!(s.channels.len(), channel_table().len(), "channels");
@@ -2018,4 +2062,61 @@ fn impacts_at_joint_stops_are_logged_at_their_instant() {
         "the impact's instant is logged whole"
     );
     cleanup(&[&path]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. Compression: lz4 and uncompressed chunks hold the same messages as zstd ones.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn every_compression_holds_the_same_messages() {
+    use kinetostat::log::Compression;
+    let (model, sc) = seed_case(1e-4, 0.05);
+    let mut files = Vec::new();
+    for c in [Compression::Zstd, Compression::Lz4, Compression::None] {
+        let path = tmp_path(&format!("compression-{}", c.name()));
+        let mut lo = LogOptions::new(&path);
+        lo.hz = Some(1e4);
+        lo.compression = c;
+        kinetostat::run::simulate_with(
+            Arc::new(model.clone()),
+            sc.clone(),
+            &RunOptions {
+                log: Some(lo),
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", c.name()));
+        let bytes = std::fs::read(&path).unwrap();
+        // Every chunk says how it is compressed (MCAP names no compression "").
+        let want = if c == Compression::None { "" } else { c.name() };
+        let s = summary(&bytes);
+        assert!(!s.chunk_indexes.is_empty(), "{}: chunks", c.name());
+        for ci in &s.chunk_indexes {
+            assert_eq!(ci.compression, want, "{}: chunk compression", c.name());
+        }
+        let msgs: Vec<(String, u64, Vec<u8>)> = messages(&bytes)
+            .into_iter()
+            .map(|m| (m.channel.topic.clone(), m.log_time, m.data.to_vec()))
+            .collect();
+        // 501 logged instants of 16 channels, the display channels at 0, 10, ..., 50 ms.
+        assert_eq!(msgs.len(), 501 * 16 + 6 * 2 + 2, "{}: messages", c.name());
+        println!("{}: {} bytes", c.name(), bytes.len());
+        files.push((c, path, msgs, bytes.len()));
+    }
+    let (zstd, lz4, none) = (&files[0], &files[1], &files[2]);
+    assert!(
+        lz4.2 == zstd.2 && none.2 == zstd.2,
+        "the messages (topic, time, bytes) differ between compressions"
+    );
+    assert!(
+        zstd.3 < lz4.3 && lz4.3 < none.3,
+        "sizes: zstd {} lz4 {} none {}",
+        zstd.3,
+        lz4.3,
+        none.3
+    );
+    for f in &files {
+        cleanup(&[&f.1]);
+    }
 }

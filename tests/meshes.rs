@@ -75,6 +75,8 @@ fn run(
             meshes,
             layout: false,
             reaction_joint: None,
+            display_hz: None,
+            compression: Default::default(),
         }),
         ..Default::default()
     };
