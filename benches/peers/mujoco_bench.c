@@ -76,6 +76,9 @@ static void read_spec(const char* path, spec* s) {
     if (sscanf(line, "dt %lf", &s->dt) == 1) continue;
     if (sscanf(line, "period %lf", &s->period) == 1) continue;
     if (sscanf(line, "total_mass %lf", &s->total_mass) == 1) continue;
+    /* The load's point (the loaded body's centre of mass, where xfrc_applied acts anyway);
+     * before "load", which sscanf would also match on this line. */
+    if (strncmp(line, "load_com ", 9) == 0) continue;
     if (sscanf(line, "load %127s %lf %lf %lf", s->load, &s->force[0], &s->force[1],
                &s->force[2]) == 4)
       continue;

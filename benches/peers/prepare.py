@@ -281,6 +281,9 @@ def main():
             f"dt {dt!r}",
             f"period {period!r}",
             f"load {load_link} {force[0]!r} {force[1]!r} {force[2]!r}",
+            # Where the force acts, in the loaded link's frame: its centre of mass (MuJoCo's
+            # xfrc_applied acts there; pinocchio_bench.cpp applies it there too).
+            "load_com {!r} {!r} {!r}".format(*links[load_link][1]),
             f"total_mass {total!r}",
         ]
         for j, law in laws:

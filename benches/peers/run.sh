@@ -20,6 +20,9 @@ ROOT=$PWD
 # what step 2 links against. (In the 4.x line the mujoco wheel is pure Python and the native
 # library comes in a separate package, mujoco-core: another layout, not what this script expects.)
 MUJOCO_VERSION=3.3.7
+# Pinocchio's wheel (pin) ships libpinocchio and its headers under cmeel.prefix; Eigen's and
+# urdfdom's headers come in two header-only cmeel packages beside it.
+PINOCCHIO_VERSION=4.1.0
 QUICK=${QUICK:-0}
 PYTHON=${PYTHON:-python3}
 TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
@@ -49,11 +52,36 @@ if [ -z "$LIB" ] || [ ! -f "$MJDIR/include/mujoco/mujoco.h" ]; then
   exit 1
 fi
 echo "library $LIB, headers $MJDIR/include/mujoco"
+say "Pinocchio $PINOCCHIO_VERSION in $VENV"
+if [ "$("$VENV/bin/python" -m pip show pin 2>/dev/null | sed -n 's/^Version: //p')" != "$PINOCCHIO_VERSION" ]; then
+  "$VENV/bin/python" -m pip install --quiet "pin==$PINOCCHIO_VERSION" cmeel-eigen cmeel-urdfdom-headers
+fi
+PIN=$("$VENV/bin/python" -c 'import cmeel, sys; print(cmeel.__path__[0] + ".prefix")' 2>/dev/null \
+  || ls -d "$VENV"/lib/python3*/site-packages/cmeel.prefix)
+if [ ! -f "$PIN/include/pinocchio/algorithm/rnea.hpp" ] || [ ! -d "$PIN/include/eigen3" ]; then
+  echo "run.sh: no Pinocchio or Eigen headers under $PIN" >&2
+  exit 1
+fi
+echo "prefix $PIN"
 
 # 2. The C program, linked against the wheel's library, found at run time through the rpath.
 say "building $OUT/mujoco_bench"
 "${CC:-cc}" -O2 -std=c11 -Wall -Wextra -o "$OUT/mujoco_bench" benches/peers/mujoco_bench.c \
   -I"$MJDIR/include" "$LIB" -Wl,-rpath,"$MJDIR" -lm
+# Pinocchio's algorithms from its headers at -O3 (about two minutes to compile on 2 cores),
+# with the compile definitions its CMake package exports, less the explicit template
+# instantiation (so rnea is inlined and optimised here, not called in the library).
+say "building $OUT/pinocchio_bench"
+if [ ! -x "$OUT/pinocchio_bench" ] || [ benches/peers/pinocchio_bench.cpp -nt "$OUT/pinocchio_bench" ]; then
+  "${CXX:-c++}" -O3 -DNDEBUG -std=c++17 -o "$OUT/pinocchio_bench" benches/peers/pinocchio_bench.cpp \
+    -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
+    -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DBOOST_FUSION_INVOKE_MAX_ARITY=12 \
+    -DPINOCCHIO_WITH_URDFDOM -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 \
+    -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 -DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0 \
+    -I"$PIN/include" -I"$PIN/include/eigen3" -I"$PIN/include/urdfdom_headers" \
+    -I"$PIN/include/urdfdom" -L"$PIN/lib" -lpinocchio_default -lpinocchio_parsers \
+    -lurdfdom_model -Wl,-rpath,"$PIN/lib"
+fi
 
 # 3. The models: the chains (committed; rewritten only if chains.py changed), and each URDF as
 #    MuJoCo compiles it with the reference values it is checked against.
@@ -67,6 +95,11 @@ for m in $MODELS; do
   say "MuJoCo: $m"
   if ! "$OUT/mujoco_bench" "$OUT/mj/$m.urdf" "$OUT/mj/$m.spec" auto "$MJ_REPEATS" "$MJ_SECONDS" \
       | tee "$OUT/mujoco_$m.txt"; then
+    CHECK=1
+  fi
+  say "Pinocchio: $m"
+  if ! "$OUT/pinocchio_bench" "$OUT/mj/$m.urdf" "$OUT/mj/$m.spec" auto "$MJ_REPEATS" "$MJ_SECONDS" \
+      | tee "$OUT/pinocchio_$m.txt"; then
     CHECK=1
   fi
 done
@@ -100,6 +133,6 @@ NOTE="Machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at 
 "$PYTHON" benches/peers/table.py --mujoco "$OUT" --criterion "$TARGET/criterion" \
   --since "$SINCE" --out "$OUT/table.md" --note "$NOTE."
 if [ "$CHECK" != 0 ]; then
-  echo "run.sh: MuJoCo's model differed from the URDF for at least one model (see above)" >&2
+  echo "run.sh: MuJoCo's or Pinocchio's model differed from the URDF for at least one model (see above)" >&2
   exit 2
 fi

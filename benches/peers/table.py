@@ -41,6 +41,18 @@ def read_mujoco(folder):
     return out
 
 
+def read_pinocchio(folder):
+    out = {}
+    for f in sorted(pathlib.Path(folder).glob("pinocchio_*.txt")):
+        text = f.read_text()
+        for line in text.splitlines():
+            w = line.split()
+            if w[:1] == ["RESULT"] and len(w) >= 6:
+                out[w[1]] = {"rnea": float(w[3]), "step": float(w[5]),
+                             "check": "same" if "same model" in text else "different"}
+    return out
+
+
 def read_criterion(folder, since, estimate):
     out = {}
     for bench in pathlib.Path(folder).glob("**/new/benchmark.json"):
@@ -66,19 +78,25 @@ def main():
     ap.add_argument("--note", default="", help="a line printed under the table")
     args = ap.parse_args()
     mj = read_mujoco(args.mujoco)
+    pn = read_pinocchio(args.mujoco)
     cr = read_criterion(args.criterion, args.since, args.estimate)
 
     head = ["model", "MuJoCo inverse+rnePostConstraint (µs)", "MuJoCo mj_step (µs)",
+            "Pinocchio rnea call (µs)", "Pinocchio step: laws, load, rnea (µs)",
             "kinetostat every-wrench step (µs)", "kinetostat RNEA only (µs)",
-            "ratio kinetostat step / MuJoCo inverse"]
+            "ratio kinetostat step / MuJoCo inverse", "ratio kinetostat RNEA / Pinocchio rnea"]
     rows = []
     for model, (step_id, rnea_id) in KINETOSTAT.items():
-        m = mj.get(model, {})
+        m, p = mj.get(model, {}), pn.get(model, {})
         ks, kr = cr.get(step_id), cr.get(rnea_id)
-        inv = m.get("inverse")
+        inv, prn = m.get("inverse"), p.get("rnea")
         ratio = ks / inv if ks is not None and inv else None
-        label = LABEL[model] + ("" if m.get("check", "same") == "same" else " (MODEL DIFFERS)")
-        rows.append([label, fmt(inv), fmt(m.get("step")), fmt(ks), fmt(kr, 3), fmt(ratio, 1)])
+        pratio = kr / prn if kr is not None and prn else None
+        same = m.get("check", "same") == "same" and p.get("check", "same") == "same"
+        label = LABEL[model] + ("" if same else " (MODEL DIFFERS)")
+        rows.append([label, fmt(inv), fmt(m.get("step")), fmt(prn, 3), fmt(p.get("step")),
+                     fmt(ks), fmt(kr, 3),
+                     fmt(ratio, 1), fmt(pratio, 1)])
 
     widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
     line = lambda r: "| " + " | ".join(c.ljust(w) for c, w in zip(r, widths)) + " |"
@@ -96,10 +114,13 @@ def main():
                      "only), µs per step: " + ", ".join(f"{k} {fmt(v)}" for k, v in off))
     missing = [i for ids in KINETOSTAT.values() for i in ids if i not in cr]
     missing += [f"MuJoCo {m}" for m in KINETOSTAT if m not in mj]
+    missing += [f"Pinocchio {m}" for m in KINETOSTAT if m not in pn]
     if missing:
         extra.append("not measured in this run: " + ", ".join(missing))
     notes = [f"kinetostat: criterion's {args.estimate} estimate per step (per call for RNEA); "
-             "MuJoCo: median of mujoco_bench.c's repeats."]
+             "MuJoCo and Pinocchio: median of mujoco_bench.c's and pinocchio_bench.cpp's "
+             "repeats; their steps include setting the state from the laws and the load, "
+             "Pinocchio's rnea call and kinetostat's RNEA are one call on a fixed state."]
     if args.note:
         notes.append(args.note)
 
