@@ -2,7 +2,11 @@
 //!
 //! A motion law `q(t)` such as `-0.4*cos(PI*t/2)^2` is parsed once with exmex; its first and
 //! second derivatives are exmex's symbolic partial derivatives of that expression, not finite
-//! differences of samples, so `q̇(t)` and `q̈(t)` are exact to rounding.
+//! differences of samples, so `q̇(t)` and `q̈(t)` are exact to rounding. A law with piecewise
+//! functions (`abs`, `min`, `max`, `clamp`, `sign`, `step`, `if`, `smoothstep`, comparisons),
+//! which exmex cannot differentiate, is compiled by [`crate::compiled`] and differentiated piece
+//! by piece with second-order jets, equally exact away from the kinks, with the derivatives of
+//! the piece in force just after a kink at the kink itself.
 
 use crate::error::{Error, Result};
 use exmex::prelude::*;
@@ -148,6 +152,9 @@ pub struct TimeFunction {
     /// pass), where it was verified against exmex's three expressions.
     jet: Option<crate::compiled::Compiled>,
     constant: f64,
+    /// The expression has piecewise functions: `jet` is its only program (no exmex
+    /// expressions), giving the value and both derivatives.
+    piecewise: bool,
     /// A spline through samples instead of an expression.
     table: Option<std::sync::Arc<crate::table::TableLaw>>,
     /// The function is `scale · base(t) + offset` (a `<mimic>` of another law).
@@ -160,8 +167,20 @@ pub struct TimeFunction {
 }
 
 impl TimeFunction {
-    /// Parses `text`; `context` says where it came from, for error messages.
+    /// Parses a law of motion `text`, with its first two derivatives; `context` says where it
+    /// came from, for error messages.
     pub fn parse(text: &str, context: &str) -> Result<TimeFunction> {
+        TimeFunction::parse_inner(text, context, true)
+    }
+
+    /// Parses `text` for its values only (an effort, a load component): anything that
+    /// evaluates is accepted, whether or not it can be differentiated. Asking such a function
+    /// for its derivatives gives those of its pieces where it is piecewise, and 0 otherwise.
+    pub fn parse_value(text: &str, context: &str) -> Result<TimeFunction> {
+        TimeFunction::parse_inner(text, context, false)
+    }
+
+    fn parse_inner(text: &str, context: &str, derivatives: bool) -> Result<TimeFunction> {
         let err = |message: String| Error::Expression {
             expression: text.to_string(),
             context: context.to_string(),
@@ -181,19 +200,53 @@ impl TimeFunction {
             }
             deepest = deepest.max(depth);
         }
-        // exmex's symbolic derivative grows fast with the number of operators (it does not
-        // simplify): a chain of 160 divisions takes half a minute. Beyond these sizes a law is
-        // better given as a table.
-        let operators = text.chars().filter(|c| "+-*/^".contains(*c)).count();
-        if deepest > MAX_NESTING || text.len() > MAX_LENGTH || operators > MAX_OPERATORS {
+        if deepest > MAX_NESTING || text.len() > MAX_LENGTH {
             return Err(err(format!(
-                "is too large to differentiate symbolically (at most {MAX_NESTING} levels of parentheses, {MAX_OPERATORS} operators and {MAX_LENGTH} characters; it has {deepest}, {operators} and {}): simplify it, or give the motion as a table",
+                "is too large (at most {MAX_NESTING} levels of parentheses and {MAX_LENGTH} characters; it has {deepest} and {}): simplify it, or give the motion as a table",
                 text.len()
             )));
         }
         check_unary_minus_power(text).map_err(err)?;
+        // Our own compiler reads every function, piecewise ones included, and says in words
+        // what is wrong; exmex keeps the smooth expressions, differentiated symbolically.
+        let own = crate::compiled::Compiled::parse(text, "t");
+        if let Ok(c) = &own
+            && (c.piecewise() || !c.uses_variable())
+        {
+            return TimeFunction::from_program(text, context, c.clone()).map_err(err);
+        }
+        // exmex's symbolic derivative grows fast with the number of operators (it does not
+        // simplify): a chain of 160 divisions takes half a minute. Beyond this size a law is
+        // better given as a table.
+        let operators = text.chars().filter(|c| "+-*/^".contains(*c)).count();
+        if derivatives && operators > MAX_OPERATORS {
+            return Err(err(format!(
+                "is too large to differentiate symbolically (at most {MAX_OPERATORS} operators; it has {operators}): simplify it, or give the motion as a table"
+            )));
+        }
+        // What ours found wrong, in words: a name the reader does not know, or text that does
+        // not parse.
+        let worded = |message: String| {
+            if message.starts_with("names unknown") {
+                message
+            } else {
+                format!("does not parse: {message}")
+            }
+        };
         let spelled = lowercase_constants(text);
-        let expr = Expr::parse(&spelled).map_err(|e| err(format!("does not parse: {e}")))?;
+        let expr = match Expr::parse(&spelled) {
+            Ok(e) => e,
+            Err(e) => {
+                return Err(err(match own {
+                    Err(message) => worded(message),
+                    Ok(_) => format!("does not parse: {e}"),
+                }));
+            }
+        };
+        if let Err(message) = own {
+            // exmex reads what ours does not.
+            return Err(err(worded(message)));
+        }
         let vars = expr.var_names().to_vec();
         match vars.as_slice() {
             [] => {
@@ -209,6 +262,29 @@ impl TimeFunction {
                     fast: [None, None, None],
                     jet: None,
                     constant: c,
+                    piecewise: false,
+                    table: None,
+                    scale: 1.0,
+                    offset: 0.0,
+                    time_scale: 1.0,
+                    origin: context.into(),
+                })
+            }
+            [v] if v == "t" && !derivatives => {
+                // Values only: the derivatives are never asked for; they are 0 here.
+                let zero = Expr::parse("0").map_err(|e| err(e.to_string()))?;
+                let exprs = Box::new([expr, zero.clone(), zero]);
+                let fast = std::array::from_fn(|k| {
+                    let e = &exprs[k];
+                    crate::compiled::Compiled::verified(e.unparse(), "t", |t| e.eval(&[t]).ok())
+                });
+                Ok(TimeFunction {
+                    text: text.to_string(),
+                    exprs: Some(exprs),
+                    fast,
+                    jet: None,
+                    constant: 0.0,
+                    piecewise: false,
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
@@ -234,6 +310,7 @@ impl TimeFunction {
                     fast,
                     jet,
                     constant: 0.0,
+                    piecewise: false,
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
@@ -257,6 +334,37 @@ impl TimeFunction {
         }
     }
 
+    /// A function given by one of our own programs (piecewise, or without `t`).
+    fn from_program(
+        text: &str,
+        context: &str,
+        program: crate::compiled::Compiled,
+    ) -> std::result::Result<TimeFunction, String> {
+        if !program.uses_variable() {
+            let c = program.eval(0.0);
+            if !c.is_finite() {
+                return Err(format!("evaluates to {c}, which is not finite"));
+            }
+            let mut f = TimeFunction::constant(c);
+            f.text = text.to_string();
+            f.origin = context.into();
+            return Ok(f);
+        }
+        Ok(TimeFunction {
+            text: text.to_string(),
+            exprs: None,
+            fast: [None, None, None],
+            jet: Some(program),
+            constant: 0.0,
+            piecewise: true,
+            table: None,
+            scale: 1.0,
+            offset: 0.0,
+            time_scale: 1.0,
+            origin: context.into(),
+        })
+    }
+
     /// A constant function.
     pub fn constant(value: f64) -> TimeFunction {
         TimeFunction {
@@ -265,6 +373,7 @@ impl TimeFunction {
             fast: [None, None, None],
             jet: None,
             constant: value,
+            piecewise: false,
             table: None,
             scale: 1.0,
             offset: 0.0,
@@ -281,6 +390,7 @@ impl TimeFunction {
             fast: [None, None, None],
             jet: None,
             constant: 0.0,
+            piecewise: false,
             table: Some(std::sync::Arc::new(table)),
             scale: 1.0,
             offset: 0.0,
@@ -316,7 +426,12 @@ impl TimeFunction {
 
     /// True if the function does not depend on t.
     pub fn is_constant(&self) -> bool {
-        self.exprs.is_none() && self.table.is_none()
+        self.exprs.is_none() && self.table.is_none() && !self.piecewise
+    }
+
+    /// True if the expression has piecewise functions (a kink or a jump is possible).
+    pub fn is_piecewise(&self) -> bool {
+        self.piecewise
     }
 
     fn eval_k(&self, k: usize, t: f64) -> Result<f64> {
@@ -355,6 +470,11 @@ impl TimeFunction {
             });
         }
         let v = match &self.exprs {
+            None if self.piecewise => match self.jet.as_ref().and_then(|j| j.eval_jet(t)) {
+                Some(jet) if k == 0 => jet[0],
+                Some(jet) => jet[k],
+                None => f64::NAN,
+            },
             None => {
                 if k == 0 {
                     self.constant
@@ -424,8 +544,68 @@ impl TimeFunction {
     }
 }
 
-/// `text` with the constants written in lower case, `pi` and `tau`, spelt as exmex knows them
-/// (`PI`, `TAU`); a name that merely contains them (`spin`) is left alone.
+/// A jump of a law's position or velocity between two steps (see [`TimeFunction::first_jump`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jump {
+    /// The step before the jump and the step after it (s).
+    pub between: (f64, f64),
+    /// True if the position jumps, false if only the velocity does.
+    pub position: bool,
+    /// The position (or velocity) just before and just after.
+    pub before: f64,
+    pub after: f64,
+}
+
+impl TimeFunction {
+    /// The first jump of a piecewise law's position or velocity on the grid `t_k = k·dt`,
+    /// `k = 0..=n`: a law that is not C¹ has an infinite acceleration there. `None` for a
+    /// smooth law (exmex expressions and tables are C² where defined), or where none jumps, or
+    /// where the law cannot be evaluated (the run says so itself).
+    ///
+    /// Between two steps the velocity changes by `dt·(q̈_k + q̈_k+1)/2` up to the trapezoid
+    /// rule's error, which a jump in q̈ alone (a C¹ law) keeps below `dt·(|q̈_k| + |q̈_k+1|)/2`;
+    /// a velocity change beyond twice that, and beyond rounding, is a jump. The position
+    /// likewise with the velocities.
+    pub fn first_jump(&self, dt: f64, n: usize) -> Option<Jump> {
+        if !self.piecewise {
+            return None;
+        }
+        let at = |k: usize| self.eval3(k as f64 * dt).ok();
+        let mut prev = at(0)?;
+        for k in 0..n {
+            let next = at(k + 1)?;
+            let (q0, v0, a0) = prev;
+            let (q1, v1, a1) = next;
+            let between = (k as f64 * dt, (k + 1) as f64 * dt);
+            let dq = q1 - q0 - 0.5 * dt * (v0 + v1);
+            let q_slack = dt * (v0.abs() + v1.abs()) + dt * dt * (a0.abs() + a1.abs())
+                + 1e-9 * (1.0 + q0.abs().max(q1.abs()));
+            if dq.abs() > q_slack {
+                return Some(Jump {
+                    between,
+                    position: true,
+                    before: q0,
+                    after: q1,
+                });
+            }
+            let dv = v1 - v0 - 0.5 * dt * (a0 + a1);
+            let v_slack = dt * (a0.abs() + a1.abs()) + 1e-9 * (1e-3 + v0.abs().max(v1.abs()));
+            if dv.abs() > v_slack {
+                return Some(Jump {
+                    between,
+                    position: false,
+                    before: v0,
+                    after: v1,
+                });
+            }
+            prev = next;
+        }
+        None
+    }
+}
+
+/// `text` with the constants written in lower case, `pi`, `tau` and `e`, spelt as exmex knows
+/// them (`PI`, `TAU`, `E`); a name that merely contains them (`spin`) is left alone.
 fn lowercase_constants(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut word = String::new();
@@ -433,6 +613,7 @@ fn lowercase_constants(text: &str) -> String {
         match word.as_str() {
             "pi" => out.push_str("PI"),
             "tau" => out.push_str("TAU"),
+            "e" => out.push_str("E"),
             w => out.push_str(w),
         }
         word.clear();

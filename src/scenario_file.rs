@@ -194,7 +194,7 @@ fn component(c: &Component, context: &str) -> Result<TimeFunction> {
             }
             Ok(TimeFunction::constant(*v))
         }
-        Component::Text(s) => TimeFunction::parse(s, context),
+        Component::Text(s) => TimeFunction::parse_value(s, context),
     }
 }
 

@@ -374,6 +374,16 @@ impl Simulation {
                 sim.model.joints[st.joint].name, st.lower, st.upper
             ));
         }
+        // A piecewise law whose position or velocity jumps has an infinite acceleration there.
+        let n = sim.scenario.num_steps();
+        for (j, d) in sim.scenario.drives.iter().enumerate() {
+            let joint = &sim.model.joints[j];
+            if let (Drive::Prescribed(law), None) = (d, joint.mimic)
+                && let Some(jump) = law.first_jump(sim.scenario.dt, n)
+            {
+                sim.notes.push(jump_note(&joint.name, joint.kind, law.text(), &jump));
+            }
+        }
         // Initial joint positions (t = 0).
         let mut q0 = vec![0.0; sim.model.joints.len()];
         for (j, d) in sim.scenario.drives.iter().enumerate() {
@@ -1216,4 +1226,23 @@ impl Stops {
         self.moved = true;
         Ok(())
     }
+}
+
+/// The warning for a prescribed law that is not C¹ (see [`crate::motion::TimeFunction::first_jump`]).
+fn jump_note(joint: &str, kind: JointKind, law: &str, jump: &crate::motion::Jump) -> String {
+    let rot = kind.is_rotational();
+    let (what, unit) = match (jump.position, rot) {
+        (true, true) => ("position", "rad"),
+        (true, false) => ("position", "m"),
+        (false, true) => ("velocity", "rad/s"),
+        (false, false) => ("velocity", "m/s"),
+    };
+    let (a, b) = jump.between;
+    format!(
+        "the law of joint \"{joint}\", {law}, is not C¹: its {what} jumps from {} to {} {unit} between t = {} s and {} s, an infinite acceleration there, which the wrenches (from the law's accelerations on either side) do not show",
+        crate::text::short(jump.before),
+        crate::text::short(jump.after),
+        crate::text::short(a),
+        crate::text::short(b),
+    )
 }

@@ -15,6 +15,21 @@ pub fn sci(v: f64, prec: usize) -> String {
     unsigned(format!("{v:.prec$e}"))
 }
 
+/// `v` for a message: at most 10 significant digits, without the trailing digits of binary
+/// rounding (`-2.0025244239999997` prints as `-2.002524424`, `0.9500000000000001` as `0.95`),
+/// in exponent notation below 1e-4 and from 1e9 on.
+pub fn short(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let r = unsigned_zero(format!("{v:.9e}").parse().unwrap_or(v));
+    if r != 0.0 && (r.abs() < 1e-4 || r.abs() >= 1e9) {
+        format!("{r:e}")
+    } else {
+        format!("{r}")
+    }
+}
+
 /// `v` with a negative zero made positive; every other value (NaN included) unchanged.
 pub fn unsigned_zero(v: f64) -> f64 {
     if v == 0.0 { 0.0 } else { v }
