@@ -537,7 +537,9 @@ impl Parser<'_> {
 
     fn primary(&mut self) -> Parsed {
         let Some(c) = self.peek() else {
-            return Err("the expression ends where a number, t, a name or \"(\" was expected".into());
+            return Err(
+                "the expression ends where a number, t, a name or \"(\" was expected".into(),
+            );
         };
         if c == '(' {
             self.i += 1;
@@ -545,7 +547,10 @@ impl Parser<'_> {
             if self.eat(')') {
                 return Ok(());
             }
-            return Err(format!("a \"(\" is not closed: expected \")\" at {}", self.here()));
+            return Err(format!(
+                "a \"(\" is not closed: expected \")\" at {}",
+                self.here()
+            ));
         }
         if c == '{' {
             // exmex's unparsed variables are written {t}.
@@ -1023,11 +1028,23 @@ mod tests {
         close(jet("abs(t - 0.5)", 0.2), [0.3, -1.0, 0.0], "abs before");
         close(jet("abs(t - 0.5)", 0.9), [0.4, 1.0, 0.0], "abs after");
         close(jet("abs(t - 0.5)", 0.5), [0.0, 1.0, 0.0], "abs at the kink");
-        close(jet("abs(0.5 - t)", 0.5), [0.0, 1.0, 0.0], "abs of a falling argument");
+        close(
+            jet("abs(0.5 - t)", 0.5),
+            [0.0, 1.0, 0.0],
+            "abs of a falling argument",
+        );
         // abs(t^3 - t) at its zeros: at t = 1 it rises (slope 2), at t = 0 it falls (slope -1),
         // so abs takes the argument or its negative.
-        close(jet("abs(t^3 - t)", 1.0), [0.0, 2.0, 6.0], "abs of a rising argument");
-        close(jet("abs(t^3 - t)", 0.0), [0.0, 1.0, 0.0], "abs of a falling argument");
+        close(
+            jet("abs(t^3 - t)", 1.0),
+            [0.0, 2.0, 6.0],
+            "abs of a rising argument",
+        );
+        close(
+            jet("abs(t^3 - t)", 0.0),
+            [0.0, 1.0, 0.0],
+            "abs of a falling argument",
+        );
         let pi = std::f64::consts::PI;
         // abs(t^2) at 0: the argument touches 0 with zero slope and positive curvature.
         close(jet("abs(t^2)", 0.0), [0.0, 0.0, 2.0], "abs(t^2) at 0");
@@ -1035,56 +1052,139 @@ mod tests {
         // min, max: the smaller or larger piece; at a tie, the one that is so just after.
         close(jet("min(t, 1 - t)", 0.3), [0.3, 1.0, 0.0], "min before");
         close(jet("min(t, 1 - t)", 0.7), [0.3, -1.0, 0.0], "min after");
-        close(jet("min(t, 1 - t)", 0.5), [0.5, -1.0, 0.0], "min at the tie");
-        close(jet("max(t^2, 0.25)", 0.5), [0.25, 1.0, 2.0], "max at the tie");
+        close(
+            jet("min(t, 1 - t)", 0.5),
+            [0.5, -1.0, 0.0],
+            "min at the tie",
+        );
+        close(
+            jet("max(t^2, 0.25)", 0.5),
+            [0.25, 1.0, 2.0],
+            "max at the tie",
+        );
         close(jet("max(t^2, 0.25)", 0.4), [0.25, 0.0, 0.0], "max before");
         // clamp(x, lo, hi).
-        close(jet("clamp(2*t, 0, 1)", -0.1), [0.0, 0.0, 0.0], "clamp below");
-        close(jet("clamp(2*t, 0, 1)", 0.25), [0.5, 2.0, 0.0], "clamp inside");
-        close(jet("clamp(2*t, 0, 1)", 0.0), [0.0, 2.0, 0.0], "clamp entering");
-        close(jet("clamp(2*t, 0, 1)", 0.5), [1.0, 0.0, 0.0], "clamp leaving");
+        close(
+            jet("clamp(2*t, 0, 1)", -0.1),
+            [0.0, 0.0, 0.0],
+            "clamp below",
+        );
+        close(
+            jet("clamp(2*t, 0, 1)", 0.25),
+            [0.5, 2.0, 0.0],
+            "clamp inside",
+        );
+        close(
+            jet("clamp(2*t, 0, 1)", 0.0),
+            [0.0, 2.0, 0.0],
+            "clamp entering",
+        );
+        close(
+            jet("clamp(2*t, 0, 1)", 0.5),
+            [1.0, 0.0, 0.0],
+            "clamp leaving",
+        );
         close(jet("clamp(2*t, 0, 1)", 0.8), [1.0, 0.0, 0.0], "clamp above");
         // step, sign, heaviside: values as written, derivatives 0.
         close(jet("step(t - 0.25)", 0.2), [0.0, 0.0, 0.0], "step before");
         close(jet("step(t - 0.25)", 0.25), [1.0, 0.0, 0.0], "step at");
-        close(jet("3*heaviside(t - 0.25)", 0.3), [3.0, 0.0, 0.0], "heaviside after");
+        close(
+            jet("3*heaviside(t - 0.25)", 0.3),
+            [3.0, 0.0, 0.0],
+            "heaviside after",
+        );
         close(jet("sign(t - 1)", 0.5), [-1.0, 0.0, 0.0], "sign");
         close(jet("sign(t - 1)", 1.0), [0.0, 0.0, 0.0], "sign at 0");
         // if(condition, a, b) with comparisons: the branch's own derivatives.
-        close(jet("if(t < 0.3, t^2, 2*t)", 0.2), [0.04, 0.4, 2.0], "if, first branch");
-        close(jet("if(t < 0.3, t^2, 2*t)", 0.3), [0.6, 2.0, 0.0], "if, at the switch (<)");
-        close(jet("if(t <= 0.3, t^2, 2*t)", 0.3), [0.09, 0.6, 2.0], "if, at the switch (<=)");
-        close(jet("if(t >= 1, 1, 0) + (t > 2)", 1.5), [1.0, 0.0, 0.0], "comparisons");
-        close(jet("(t > 2)*5", 2.5), [5.0, 0.0, 0.0], "a comparison as a number");
+        close(
+            jet("if(t < 0.3, t^2, 2*t)", 0.2),
+            [0.04, 0.4, 2.0],
+            "if, first branch",
+        );
+        close(
+            jet("if(t < 0.3, t^2, 2*t)", 0.3),
+            [0.6, 2.0, 0.0],
+            "if, at the switch (<)",
+        );
+        close(
+            jet("if(t <= 0.3, t^2, 2*t)", 0.3),
+            [0.09, 0.6, 2.0],
+            "if, at the switch (<=)",
+        );
+        close(
+            jet("if(t >= 1, 1, 0) + (t > 2)", 1.5),
+            [1.0, 0.0, 0.0],
+            "comparisons",
+        );
+        close(
+            jet("(t > 2)*5", 2.5),
+            [5.0, 0.0, 0.0],
+            "a comparison as a number",
+        );
         // smoothstep(e0, e1, x) = 3u² − 2u³, u = (x − e0)/(e1 − e0): u' = 1/(e1 − e0).
         let (e0, e1, x) = (0.2, 0.6, 0.3);
         let (u, k) = ((x - e0) / (e1 - e0), 1.0 / (e1 - e0));
         close(
             jet("smoothstep(0.2, 0.6, t)", x),
-            [u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) * k, (6.0 - 12.0 * u) * k * k],
+            [
+                u * u * (3.0 - 2.0 * u),
+                6.0 * u * (1.0 - u) * k,
+                (6.0 - 12.0 * u) * k * k,
+            ],
             "smoothstep inside",
         );
-        close(jet("smoothstep(0.2, 0.6, t)", 0.1), [0.0, 0.0, 0.0], "smoothstep before");
-        close(jet("smoothstep(0.2, 0.6, t)", 0.2), [0.0, 0.0, 6.0 * k * k], "smoothstep entering");
-        close(jet("smoothstep(0.2, 0.6, t)", 0.6), [1.0, 0.0, 0.0], "smoothstep leaving");
-        close(jet("smoothstep(0.2, 0.6, t)", 0.7), [1.0, 0.0, 0.0], "smoothstep after");
+        close(
+            jet("smoothstep(0.2, 0.6, t)", 0.1),
+            [0.0, 0.0, 0.0],
+            "smoothstep before",
+        );
+        close(
+            jet("smoothstep(0.2, 0.6, t)", 0.2),
+            [0.0, 0.0, 6.0 * k * k],
+            "smoothstep entering",
+        );
+        close(
+            jet("smoothstep(0.2, 0.6, t)", 0.6),
+            [1.0, 0.0, 0.0],
+            "smoothstep leaving",
+        );
+        close(
+            jet("smoothstep(0.2, 0.6, t)", 0.7),
+            [1.0, 0.0, 0.0],
+            "smoothstep after",
+        );
         // atan2(y, x) of the unit circle at angle t: θ = t, θ' = 1, θ'' = 0.
-        close(jet("atan2(sin(t), cos(t))", 0.7), [0.7, 1.0, 0.0], "atan2 on the circle");
+        close(
+            jet("atan2(sin(t), cos(t))", 0.7),
+            [0.7, 1.0, 0.0],
+            "atan2 on the circle",
+        );
         // atan2(t, 1) = atan(t): 1/(1+t²), -2t/(1+t²)².
         let t: f64 = 0.4;
         close(
             jet("atan2(t, 1)", t),
-            [t.atan(), 1.0 / (1.0 + t * t), -2.0 * t / (1.0 + t * t).powi(2)],
+            [
+                t.atan(),
+                1.0 / (1.0 + t * t),
+                -2.0 * t / (1.0 + t * t).powi(2),
+            ],
             "atan2 as atan",
         );
         // The constants in lower case.
-        close(jet("e + pi + tau", 0.0), [
-            std::f64::consts::E + 3.0 * pi,
-            0.0,
-            0.0,
-        ], "constants");
+        close(
+            jet("e + pi + tau", 0.0),
+            [std::f64::consts::E + 3.0 * pi, 0.0, 0.0],
+            "constants",
+        );
         // Values from eval agree with the jets' values.
-        for text in ["abs(t - 0.5)", "min(t, 1 - t)", "clamp(2*t, 0, 1)", "smoothstep(0.2, 0.6, t)", "if(t < 0.3, t^2, 2*t)", "step(t-0.25)"] {
+        for text in [
+            "abs(t - 0.5)",
+            "min(t, 1 - t)",
+            "clamp(2*t, 0, 1)",
+            "smoothstep(0.2, 0.6, t)",
+            "if(t < 0.3, t^2, 2*t)",
+            "step(t-0.25)",
+        ] {
             let c = Compiled::parse(text, "t").unwrap();
             for i in 0..100 {
                 let t = -0.2 + 0.0137 * i as f64;
@@ -1092,19 +1192,28 @@ mod tests {
             }
             assert!(c.piecewise(), "{text}");
         }
-        assert!(!Compiled::parse("atan2(t, 1) + sin(t)", "t").unwrap().piecewise());
+        assert!(
+            !Compiled::parse("atan2(t, 1) + sin(t)", "t")
+                .unwrap()
+                .piecewise()
+        );
     }
 
     /// What is wrong with an expression is said in words, not in a parser's terms.
     #[test]
     fn messages_speak_the_users_language() {
         let msg = |text: &str| Compiled::parse(text, "t").unwrap_err();
-        assert_eq!(msg("min(t)"), "min needs two arguments, min(a, b); it was given 1");
+        assert_eq!(
+            msg("min(t)"),
+            "min needs two arguments, min(a, b); it was given 1"
+        );
         assert_eq!(
             msg("clamp(t, 0)"),
             "clamp needs three arguments, clamp(x, lo, hi); it was given 2"
         );
-        assert!(msg("foo(t)").starts_with("\"foo\" is not a known function; the functions are abs,"));
+        assert!(
+            msg("foo(t)").starts_with("\"foo\" is not a known function; the functions are abs,")
+        );
         assert_eq!(
             msg("x + t"),
             "names unknown variable \"x\": the only variable is t (time, s) (the constants are pi, e and tau)"

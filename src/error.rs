@@ -40,6 +40,9 @@ pub enum Error {
     /// A run log could not be written.
     #[error("{path}: cannot write the run log: {message}")]
     Log { path: PathBuf, message: String },
+    /// A run file (MCAP) could not be read.
+    #[error("{path}: cannot read the run file: {message}")]
+    ReadLog { path: PathBuf, message: String },
     /// A plot or a results file could not be written.
     #[error("{path}: cannot write {what}: {message}")]
     Output {

@@ -10,12 +10,17 @@ pub fn inspect(path: &Path) -> Result<String> {
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |m: String| Error::Log {
+    let bad = |m: String| Error::ReadLog {
         path: path.to_path_buf(),
         message: m,
     };
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(bad(
+            "it is not an MCAP file (it does not begin with MCAP's magic bytes); inspect reads the .mcap files simulate writes".into(),
+        ));
+    }
     let summary = mcap::Summary::read(&bytes)
-        .map_err(|e| bad(format!("not a readable MCAP file: {e}")))?
+        .map_err(|e| bad(format!("it is an MCAP file, but not a readable one: {e}")))?
         .ok_or_else(|| bad("the file has no summary section (was it finished?)".into()))?;
     let mut s = String::new();
     let _ = writeln!(s, "{}: {} bytes", path.display(), bytes.len());

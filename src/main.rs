@@ -98,8 +98,8 @@ enum Command {
     Sweep {
         /// A sweep file (TOML), e.g. robots/three_member_sweep.toml.
         file: PathBuf,
-        /// The CSV file to write (default: the sweep file's `out`, else SWEEP.csv, where SWEEP
-        /// is the sweep file's name; both relative to the working directory). A JSON file with
+        /// The CSV file to write (default: the sweep file's `out`, relative to the sweep file,
+        /// else SWEEP.csv in the working directory, where SWEEP is the sweep file's name). A JSON file with
         /// the same rows is written next to it, with the extension .json.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
@@ -274,10 +274,37 @@ fn run(cli: Cli) -> Result<(), Error> {
                 scenario.dt = dt;
             }
             if let Some(d) = duration {
+                if d == 0.0 {
+                    return Err(Error::scenario(
+                        "--duration",
+                        "must be a positive number of seconds, got 0 (a run of no steps has nothing to report or to average)",
+                    ));
+                }
                 scenario.duration = d;
             }
             scenario.validate(&model)?;
-            let at = if at.is_empty() { file_times } else { at };
+            // Report times: --at; else the scenario file's report_times; the built-in case's
+            // own report time (0.5 s) is a default, so with --duration it reports at the end.
+            let from_at = !at.is_empty();
+            let at_origin = match &scenario_path {
+                _ if from_at => "--at".to_string(),
+                Some(path) => format!("{}: report_times", path.display()),
+                None => "report_times of the built-in case".to_string(),
+            };
+            let at = if from_at {
+                at
+            } else if robot.is_none() && scenario_path.is_none() && duration.is_some() {
+                Vec::new()
+            } else {
+                file_times
+            };
+            for (asked, used) in kinetostat::run::off_grid(scenario.dt, &at) {
+                eprintln!(
+                    "kinetostat: note: report time {asked} s is between two steps of {} s; reported at t = {} s, the nearest step",
+                    scenario.dt,
+                    kinetostat::text::short(used)
+                );
+            }
             packages.extend(package_path);
             let logging = !no_log && file_log.enabled.unwrap_or(true);
             let out = out.or(file_log.out.clone());
@@ -314,6 +341,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let progress = |done: usize, total: usize| bar.update(done as u64, total as u64);
             let options = kinetostat::run::RunOptions {
                 at: &at,
+                at_origin: Some(&at_origin),
                 log,
                 plot: plot.clone(),
                 interrupt: Some(&interrupted),
@@ -531,8 +559,35 @@ impl Progress {
     }
 }
 
+/// The arguments with a negative number in scientific notation joined to the option before it
+/// (`--dt -1e-3` becomes `--dt=-1e-3`): clap takes `-1e-3` for short options, though it reads
+/// `-0.001` as a number, and the program's own check should say what is wrong with the value.
+fn joined_negative_numbers(
+    args: impl Iterator<Item = std::ffi::OsString>,
+) -> Vec<std::ffi::OsString> {
+    let mut out: Vec<std::ffi::OsString> = Vec::new();
+    for a in args {
+        let negative = a
+            .to_str()
+            .is_some_and(|s| s.starts_with('-') && s.parse::<f64>().is_ok());
+        if let Some(prev) = out.last_mut()
+            && negative
+            && let Some(p) = prev.to_str()
+            && p.starts_with("--")
+            && p.len() > 2
+            && !p.contains('=')
+        {
+            let joined = format!("{p}={}", a.to_string_lossy());
+            *prev = joined.into();
+            continue;
+        }
+        out.push(a);
+    }
+    out
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(joined_negative_numbers(std::env::args_os()));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -578,7 +578,8 @@ impl TimeFunction {
             let (q1, v1, a1) = next;
             let between = (k as f64 * dt, (k + 1) as f64 * dt);
             let dq = q1 - q0 - 0.5 * dt * (v0 + v1);
-            let q_slack = dt * (v0.abs() + v1.abs()) + dt * dt * (a0.abs() + a1.abs())
+            let q_slack = dt * (v0.abs() + v1.abs())
+                + dt * dt * (a0.abs() + a1.abs())
                 + 1e-9 * (1.0 + q0.abs().max(q1.abs()));
             if dq.abs() > q_slack {
                 return Some(Jump {

@@ -120,13 +120,15 @@ impl ErrorTracker {
     }
 }
 
-/// Step indices of the report times; each must lie in [0, duration].
-pub fn report_steps(scenario: &Scenario, at: &[f64]) -> Result<Vec<usize>> {
+/// Step indices of the report times; each must lie in [0, duration], and is reported at the
+/// nearest step (see [`off_grid`]). `origin` names where the times came from, for the error
+/// (`--at`, or a scenario file's `report_times`).
+pub fn report_steps(scenario: &Scenario, at: &[f64], origin: &str) -> Result<Vec<usize>> {
     let mut steps = Vec::new();
     for &t in at {
         if !t.is_finite() || t < -0.5 * scenario.dt || t > scenario.duration + 0.5 * scenario.dt {
             return Err(Error::scenario(
-                "--at",
+                origin,
                 format!(
                     "report time {t} s is outside the run (0 to {} s)",
                     scenario.duration
@@ -139,6 +141,18 @@ pub fn report_steps(scenario: &Scenario, at: &[f64]) -> Result<Vec<usize>> {
         steps.push(scenario.num_steps());
     }
     Ok(steps)
+}
+
+/// The report times among `at` that are not on the step grid `k·dt` beyond rounding (a
+/// billionth of a step), each with the time of the nearest step, at which it is reported.
+pub fn off_grid(dt: f64, at: &[f64]) -> Vec<(f64, f64)> {
+    at.iter()
+        .filter_map(|&t| {
+            let k = (t / dt).round().max(0.0);
+            let used = k * dt;
+            ((t / dt - k).abs() > 1e-9 * k.max(1.0)).then_some((t, used))
+        })
+        .collect()
 }
 
 /// Where and how often a run is logged.
@@ -184,6 +198,9 @@ impl LogOptions {
 pub struct RunOptions<'a> {
     /// Report times (s); empty means the end of the run.
     pub at: &'a [f64],
+    /// Where the report times came from, named in the error if one is outside the run
+    /// (default `--at`; a scenario file's `report_times`, ...).
+    pub at_origin: Option<&'a str>,
     /// Write an MCAP log.
     pub log: Option<LogOptions>,
     /// Write plots (SVG) into this folder.
@@ -231,7 +248,7 @@ pub fn simulate_with(
     scenario: Scenario,
     options: &RunOptions,
 ) -> Result<(RunReport, Option<LogSummary>)> {
-    let steps = report_steps(&scenario, options.at)?;
+    let steps = report_steps(&scenario, options.at, options.at_origin.unwrap_or("--at"))?;
     let mut reference = Reference::for_run(&model, &scenario)?;
     let seed_joints = reference.seed().map(|s| s.arm.joints);
     let mut tracker = ErrorTracker::new(&model);

@@ -217,6 +217,8 @@ impl Scenario {
                 ),
             ));
         }
+        // A duration of 0 is one instant, the initial one (the library's inverse dynamics at a
+        // state); the command line and scenario files ask for a positive duration.
         if !self.duration.is_finite() || self.duration < 0.0 {
             return Err(Error::scenario(
                 "duration",

@@ -25,7 +25,7 @@
 //! axes = "world"                       # or "link"
 //!
 //! [log]
-//! out = "run.mcap"                     # relative to the working directory
+//! out = "run.mcap"                     # relative to this file, like every path in it
 //! hz = 1000
 //! enabled = true
 //! meshes = true                        # embed mesh files; false: file:// URLs of this machine
@@ -186,6 +186,21 @@ fn apply_mimics(model: &Model, s: &mut Scenario, src: &str) -> Result<()> {
     Ok(())
 }
 
+/// A file a scenario key names that cannot be read: the error names the key, what it says and
+/// the path it resolved to (relative to the scenario file).
+fn missing(e: Error, file: &str, key: &str, value: &str) -> Error {
+    match e {
+        Error::Io { path, source } => Error::scenario(
+            format!("{file}: {key} = {value:?}"),
+            format!(
+                "cannot read {} (paths in a scenario file are relative to the file): {source}",
+                path.display()
+            ),
+        ),
+        other => other,
+    }
+}
+
 fn component(c: &Component, context: &str) -> Result<TimeFunction> {
     match c {
         Component::Number(v) => {
@@ -269,11 +284,19 @@ impl ScenarioFile {
         };
         let model = match robot {
             RobotSource::Files => {
-                Model::from_urdf_file_with(resolve(Path::new(&spec.robot)), &options)?
+                let path = resolve(Path::new(&spec.robot));
+                Model::from_urdf_file_with(&path, &options)
+                    .map_err(|e| missing(e, name, "robot", &spec.robot))?
             }
             RobotSource::Embedded(urdf, label) => Model::from_urdf_str_with(urdf, label, &options)?,
         };
         let ctx = |what: &str| format!("{name}: {what}");
+        if spec.duration == 0.0 {
+            return Err(Error::scenario(
+                ctx("duration"),
+                "must be a positive number of seconds, got 0 (a run of no steps has nothing to report or to average)",
+            ));
+        }
         // Joints the file does not mention stay as `simulate ROBOT.urdf` holds them.
         let mut s = hold_still_scenario(&model, spec.dt, spec.duration);
         if let Some(g) = spec.gravity {
@@ -334,7 +357,8 @@ impl ScenarioFile {
                 let table = crate::table::TableLaw::from_csv_file(
                     &resolve(Path::new(tpath)),
                     js.column.as_deref(),
-                )?;
+                )
+                .map_err(|e| missing(e, name, &format!("[joints.{jname}] table"), tpath))?;
                 let (t0, t1) = table.time_range();
                 if t0 > 0.0 || t1 < spec.duration {
                     return Err(Error::scenario(
@@ -409,7 +433,10 @@ impl ScenarioFile {
             },
             other => other,
         })?;
-        let log = spec.log.unwrap_or_default();
+        // Every path in a scenario file is relative to the file: the robot, tables, package
+        // folders and the log.
+        let mut log = spec.log.unwrap_or_default();
+        log.out = log.out.map(|p| resolve(&p));
         for (key, v) in [("hz", log.hz), ("display_hz", log.display_hz)] {
             if let Some(v) = v
                 && !(v.is_finite() && v > 0.0)

@@ -52,6 +52,7 @@
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use crate::scenario::{Drive, LimitPolicy, LoadAxes, Scenario};
+use crate::text::short;
 use crate::wrench::{self, AppliedLoad, JointWrench, LinkMotion};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::mass_properties::MassProperties;
@@ -381,7 +382,8 @@ impl Simulation {
             if let (Drive::Prescribed(law), None) = (d, joint.mimic)
                 && let Some(jump) = law.first_jump(sim.scenario.dt, n)
             {
-                sim.notes.push(jump_note(&joint.name, joint.kind, law.text(), &jump));
+                sim.notes
+                    .push(jump_note(&joint.name, joint.kind, law.text(), &jump));
             }
         }
         // Initial joint positions (t = 0).
@@ -462,8 +464,13 @@ impl Simulation {
                     let joint = &self.model.joints[j];
                     let l = joint.limit.expect("an excursion needs a limit");
                     format!(
-                        "the motion of joint \"{}\" leaves its limits [{}, {}] from t = {t} s, by up to {d:.6e}",
-                        joint.name, l.lower, l.upper,
+                        "the motion of joint \"{}\" leaves its limits [{}, {}] {unit} from t = {} s, by up to {} {unit}",
+                        joint.name,
+                        short(l.lower),
+                        short(l.upper),
+                        short(t),
+                        short(d),
+                        unit = if joint.kind.is_rotational() { "rad" } else { "m" },
                     )
                 })
             })
@@ -579,8 +586,16 @@ impl Simulation {
                                 return Err(Error::scenario(
                                     format!("motion of joint \"{}\"", joint.name),
                                     format!(
-                                        "leaves its limits [{}, {}] at t = {t_next} s (q = {q_next})",
-                                        l.lower, l.upper
+                                        "leaves its limits [{}, {}] {unit} at t = {} s (q = {} {unit})",
+                                        short(l.lower),
+                                        short(l.upper),
+                                        short(t_next),
+                                        short(q_next),
+                                        unit = if joint.kind.is_rotational() {
+                                            "rad"
+                                        } else {
+                                            "m"
+                                        },
                                     ),
                                 ));
                             }
@@ -1240,9 +1255,9 @@ fn jump_note(joint: &str, kind: JointKind, law: &str, jump: &crate::motion::Jump
     let (a, b) = jump.between;
     format!(
         "the law of joint \"{joint}\", {law}, is not C¹: its {what} jumps from {} to {} {unit} between t = {} s and {} s, an infinite acceleration there, which the wrenches (from the law's accelerations on either side) do not show",
-        crate::text::short(jump.before),
-        crate::text::short(jump.after),
-        crate::text::short(a),
-        crate::text::short(b),
+        short(jump.before),
+        short(jump.after),
+        short(a),
+        short(b),
     )
 }

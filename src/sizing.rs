@@ -149,23 +149,24 @@ impl Sizing {
         for j in &self.joints {
             if let Some(c) = j.effort_limit.filter(|c| !c.pass) {
                 out.push(format!(
-                    "joint \"{}\": peak |effort| {} {} at t = {} s exceeds <limit effort> {} (margin {}%)",
+                    "joint \"{}\": peak |effort| {} {} at t = {} s exceeds <limit effort> {} {} (margin {}%)",
                     j.name,
                     fixed(c.peak, 6),
                     j.effort_unit,
-                    unsigned_zero(j.peak_effort.time),
-                    c.limit,
+                    crate::text::short(j.peak_effort.time),
+                    crate::text::short(c.limit),
+                    j.effort_unit,
                     fixed(100.0 * c.margin, 1)
                 ));
             }
             if let Some(c) = j.velocity_limit.filter(|c| !c.pass) {
                 let unit = if j.effort_unit == "N" { "m/s" } else { "rad/s" };
                 out.push(format!(
-                    "joint \"{}\": peak |velocity| {} {unit} at t = {} s exceeds <limit velocity> {} (margin {}%)",
+                    "joint \"{}\": peak |velocity| {} {unit} at t = {} s exceeds <limit velocity> {} {unit} (margin {}%)",
                     j.name,
                     fixed(c.peak, 6),
-                    unsigned_zero(j.peak_velocity.time),
-                    c.limit,
+                    crate::text::short(j.peak_velocity.time),
+                    crate::text::short(c.limit),
                     fixed(100.0 * c.margin, 1)
                 ));
             }

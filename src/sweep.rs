@@ -3,7 +3,8 @@
 //!
 //! ```toml
 //! scenario = "three_member.toml"       # the base scenario, relative to this file
-//! out = "three_member_sweep.csv"       # results (default: SWEEP.csv in the working directory)
+//! out = "three_member_sweep.csv"       # results, relative to this file (default: SWEEP.csv in
+//!                                      # the working directory)
 //! check_reference = false              # also compare every run with its reference (slower)
 //!
 //! [[vary]]
@@ -21,8 +22,10 @@
 //! # parameter = "load_scale"           # multiply a load's force and torque (load = 1-based
 //! #                                    # index of [[loads]]; all loads if omitted)
 //! # parameter = "link_mass"            # set a link's mass (kg); its inertia scales with it
-//! # parameter = "joint_offset"         # a link's length: set one component (axis = "x", "y"
-//! #                                    # or "z") of a joint's <origin xyz> (m)
+//! # parameter = "joint_origin"         # a link's length: set one component (axis = "x", "y"
+//! #                                    # or "z") of a joint's <origin xyz> to the value (m)
+//! # parameter = "joint_offset"         # the same component, moved by the value from the URDF's
+//! #                                    # (m; 0 is the robot as built)
 //! ```
 //!
 //! The grid is the full Cartesian product, the first `[[vary]]` varying slowest. Each run is
@@ -93,7 +96,9 @@ pub enum Parameter {
     LoadScale { load: Option<usize> },
     /// The mass (kg) of `link`, its inertia scaled in proportion.
     LinkMass { link: usize },
-    /// Component `axis` (0, 1, 2) of joint `joint`'s origin translation (m).
+    /// Component `axis` (0, 1, 2) of joint `joint`'s origin translation set to the value (m).
+    JointOrigin { joint: usize, axis: usize },
+    /// The same component moved by the value (m) from the URDF's.
     JointOffset { joint: usize, axis: usize },
 }
 
@@ -260,9 +265,12 @@ impl SweepFile {
             spec.check_reference.unwrap_or(false),
             &name,
         )?;
+        // Like every path in a scenario file, `out` is relative to the sweep file.
         Ok(SweepFile {
             sweep,
-            out: spec.out,
+            out: spec
+                .out
+                .map(|p| if p.is_relative() { dir.join(p) } else { p }),
         })
     }
 
@@ -288,12 +296,12 @@ impl Sweep {
                 "time_scale" => &[],
                 "load_scale" => &["load"],
                 "link_mass" => &["link"],
-                "joint_offset" => &["joint", "axis"],
+                "joint_origin" | "joint_offset" => &["joint", "axis"],
                 other => {
                     return Err(Error::scenario(
                         &ctx,
                         format!(
-                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_offset\""
+                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_origin\", \"joint_offset\""
                         ),
                     ));
                 }
@@ -414,14 +422,19 @@ impl Sweep {
                         None => {
                             return Err(Error::scenario(
                                 &ctx,
-                                "parameter \"joint_offset\" needs axis = \"x\", \"y\" or \"z\"",
+                                format!(
+                                    "parameter \"{}\" needs axis = \"x\", \"y\" or \"z\"",
+                                    v.parameter
+                                ),
                             ));
                         }
                     };
-                    (
-                        Parameter::JointOffset { joint, axis },
-                        format!("joint_offset({jname}.{})", ["x", "y", "z"][axis]),
-                    )
+                    let name = format!("{}({jname}.{})", v.parameter, ["x", "y", "z"][axis]);
+                    if v.parameter == "joint_origin" {
+                        (Parameter::JointOrigin { joint, axis }, name)
+                    } else {
+                        (Parameter::JointOffset { joint, axis }, name)
+                    }
                 }
             };
             vary.push(Vary {
@@ -452,8 +465,10 @@ impl Sweep {
                             x == y
                         }
                         (
-                            Parameter::JointOffset { joint: x, axis: i },
-                            Parameter::JointOffset { joint: y, axis: k },
+                            Parameter::JointOrigin { joint: x, axis: i }
+                            | Parameter::JointOffset { joint: x, axis: i },
+                            Parameter::JointOrigin { joint: y, axis: k }
+                            | Parameter::JointOffset { joint: y, axis: k },
                         ) => x == y && i == k,
                         (Parameter::TimeScale, Parameter::TimeScale) => true,
                         _ => false,
@@ -521,7 +536,9 @@ impl Sweep {
                 Parameter::LinkMass { link } => {
                     *link < model.links.len() && model.links[*link].mass > 0.0
                 }
-                Parameter::JointOffset { joint, axis } => *joint < model.joints.len() && *axis < 3,
+                Parameter::JointOrigin { joint, axis } | Parameter::JointOffset { joint, axis } => {
+                    *joint < model.joints.len() && *axis < 3
+                }
                 Parameter::LoadScale { load } => load.is_none_or(|l| l < scenario.loads.len()),
                 Parameter::TimeScale => !scenario
                     .drives
@@ -602,8 +619,11 @@ impl Sweep {
                     l.inertia *= ratio;
                     l.mass = x;
                 }
-                Parameter::JointOffset { joint, axis } => {
+                Parameter::JointOrigin { joint, axis } => {
                     model.joints[*joint].origin.translation.vector[*axis] = x;
+                }
+                Parameter::JointOffset { joint, axis } => {
+                    model.joints[*joint].origin.translation.vector[*axis] += x;
                 }
                 Parameter::LoadScale { load } => {
                     for (k, l) in s.loads.iter_mut().enumerate() {

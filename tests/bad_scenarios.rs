@@ -209,6 +209,9 @@ scenario_cases! {
     load_axes_unknown: Read "load_axes_unknown.toml" =>
         ["[[loads]] #1", "axes = \"base\" is not one of \"world\", \"link\""];
     gravity_nan: Read "gravity_nan.toml" => ["gravity", "has a non-finite component"];
+    table_missing: Read "table_missing.toml" names "no_such_table.csv" =>
+        ["[joints.joint_a] table = \"no_such_table.csv\"", "cannot read",
+         "scenarios/no_such_table.csv", "relative to the file"];
     table_unsorted_times: Read "table_unsorted_times.toml" names "unsorted_times.csv" =>
         ["line 6", "time 0.02 s is earlier than time 0.03 s on line 5",
          "times must be strictly increasing"];
@@ -228,7 +231,8 @@ scenario_cases! {
         ["joint \"j2\"", "effort-driven joint must move some mass", "link \"tip\"",
          "massless"];
     robot_missing: Read "robot_missing.toml" names "no_such_robot.urdf" =>
-        ["cannot read the file"];
+        ["robot = \"no_such_robot.urdf\"", "cannot read",
+         "scenarios/no_such_robot.urdf", "relative to the file", "No such file"];
     expression_overflows_the_stack: CliOnly "expression_overflows_the_stack.toml" => [];
     log_compression_unknown: Read "log_compression_unknown.toml" =>
         ["[log] compression", "\"gzip\" is not one of \"zstd\", \"lz4\", \"none\""];
@@ -389,6 +393,7 @@ fn cli_simulate_bad_scenario_files() {
         "expression_does_not_parse.toml",
         "table_unsorted_times.toml",
         "robot_missing.toml",
+        "table_missing.toml",
         "expression_not_finite_at_run_time.toml",
         "limits_error.toml",
     ];

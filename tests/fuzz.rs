@@ -590,6 +590,7 @@ fn vary_table() -> impl Strategy<Value = String> {
         "time_scale",
         "load_scale",
         "link_mass",
+        "joint_origin",
         "joint_offset",
         "mass",
     ]);
@@ -637,13 +638,14 @@ fn vary_table() -> impl Strategy<Value = String> {
 fn fitting_vary_table() -> impl Strategy<Value = String> {
     let values = prop::collection::vec(plain_number(), 1..4)
         .prop_map(|v| format!("values = [{}]", v.join(", ")));
-    (0..5usize, values, triple(plain_number())).prop_map(|(k, values, point)| {
+    (0..6usize, values, triple(plain_number())).prop_map(|(k, values, point)| {
         let head = [
             format!("parameter = \"payload\"\nlink = \"member3\"\npoint = {point}"),
             "parameter = \"time_scale\"".to_string(),
             "parameter = \"load_scale\"\nload = 1".to_string(),
             "parameter = \"link_mass\"\nlink = \"member2\"".to_string(),
             "parameter = \"joint_offset\"\njoint = \"joint_b\"\naxis = \"z\"".to_string(),
+            "parameter = \"joint_origin\"\njoint = \"joint_b\"\naxis = \"z\"".to_string(),
         ][k]
             .clone();
         format!("[[vary]]\n{head}\n{values}")

@@ -983,11 +983,19 @@ fn a_payload_past_the_rating_is_exceeded() {
 /// The two geometry/mass parameters against the closed form:
 /// - link_mass(member3) = m sets the slider's mass and scales its inertia: F23 = m S̈3 + Fx
 ///   (peak max(2, 24 m − 2)), J_A = Ixx2 + m2 c2² + Ixx3·m/0.546 + m l2², G3 = m g;
-/// - joint_offset(joint_b.z) = l puts the slider's axis (and D) at l from A's axis: F23 is
+/// - joint_origin(joint_b.z) = l puts the slider's axis (and D) at l from A's axis: F23 is
 ///   unchanged, M12 has J_A = … + m3 l², and the slider's weight and the load at D act at l
-///   (member 2's own centre stays at c2 = 0.25).
+///   (member 2's own centre stays at c2 = 0.25);
+/// - joint_offset(joint_b.z) = d moves the same origin by d from the URDF's l2 = 0.5 m, so
+///   d = l − 0.5 gives the same arm: `values = [0.0]` is the robot as built.
 #[test]
-fn link_mass_and_joint_offset_match_the_closed_form() {
+fn link_mass_and_joint_origin_match_the_closed_form() {
+    for offset in [false, true] {
+        link_mass_and_joint_origin_case(offset);
+    }
+}
+
+fn link_mass_and_joint_origin_case(offset: bool) {
     let (model, sc) = seed_case(DT, T);
     let m3 = member3(&model);
     let b = model.joint_index("joint_b").unwrap();
@@ -999,15 +1007,26 @@ fn link_mass_and_joint_offset_match_the_closed_form() {
             parameter: Parameter::LinkMass { link: m3 },
             values: masses.to_vec(),
         },
-        Vary {
-            name: "joint_offset(joint_b.z)".into(),
-            parameter: Parameter::JointOffset { joint: b, axis: 2 },
-            values: offsets.to_vec(),
+        if offset {
+            Vary {
+                name: "joint_offset(joint_b.z)".into(),
+                parameter: Parameter::JointOffset { joint: b, axis: 2 },
+                values: offsets.iter().map(|l| l - 0.5).collect(),
+            }
+        } else {
+            Vary {
+                name: "joint_origin(joint_b.z)".into(),
+                parameter: Parameter::JointOrigin { joint: b, axis: 2 },
+                values: offsets.to_vec(),
+            }
         },
     ];
     let res = run(model, sc, vary, None);
     for row in &res.rows {
-        let (m, l) = (row.values[0], row.values[1]);
+        let (m, l) = (
+            row.values[0],
+            row.values[1] + if offset { 0.5 } else { 0.0 },
+        );
         let arm = Arm {
             m3: m,
             ixx3: IXX3 * m / M3,
@@ -1039,7 +1058,11 @@ fn sweep_files_read_as_written() {
     let f =
         SweepFile::read(&repo("robots/three_member_sweep.toml")).expect("the worked sweep reads");
     let s = &f.sweep;
-    assert_eq!(f.out.as_deref(), Some(Path::new("three_member_sweep.csv")));
+    // Relative to the sweep file, like every path in a scenario file.
+    assert_eq!(
+        f.out.as_deref(),
+        Some(repo("robots/three_member_sweep.csv").as_path())
+    );
     assert_eq!(s.vary.len(), 2);
     assert_eq!(s.vary[0].name, "payload(member3)");
     assert_eq!(s.vary[0].values, [0.0, 0.25, 0.5, 1.0]);

@@ -1,0 +1,227 @@
+//! What a first-time user meets on the command line: defaults, report times, the time step's
+//! sign, `inspect` on a file that is not MCAP, and where a scenario file's paths point.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn kinetostat(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kinetostat"))
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("run the kinetostat binary")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A fresh, empty folder under the system's temporary folder.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        let p =
+            std::env::temp_dir().join(format!("kinetostat-first-use-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The report's times, from `--json`.
+fn report_times(out: &Output) -> Vec<f64> {
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("--json: {e}\n{}", text(&out.stderr)));
+    v["times"]
+        .as_array()
+        .expect("times")
+        .iter()
+        .map(|t| t["t"].as_f64().expect("t"))
+        .collect()
+}
+
+/// The built-in case's report time (0.5 s) is a default: with `--duration` the run reports at
+/// its end, shorter or longer than 0.5 s; `--at` still chooses.
+#[test]
+fn duration_on_the_default_run_reports_at_the_end() {
+    let dir = TempDir::new("duration");
+    for (d, want) in [("0.3", 0.3), ("1.0", 1.0)] {
+        let out = kinetostat(&dir.0, &["simulate", "--no-log", "--json", "--duration", d]);
+        assert!(
+            out.status.success(),
+            "--duration {d}: {}",
+            text(&out.stderr)
+        );
+        assert_eq!(report_times(&out), [want], "--duration {d}");
+    }
+    let out = kinetostat(
+        &dir.0,
+        &[
+            "simulate",
+            "--no-log",
+            "--json",
+            "--duration",
+            "0.3",
+            "--at",
+            "0.1",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(report_times(&out), [0.1]);
+    // Without --duration, the built-in case reports at its own 0.5 s.
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--json"]);
+    assert_eq!(report_times(&out), [0.5]);
+}
+
+/// A scenario file's report_times outside a shortened run are the file's, not --at's.
+#[test]
+fn report_times_outside_the_run_are_blamed_on_their_file() {
+    let dir = TempDir::new("blame");
+    let file = repo("robots/three_member.toml");
+    let out = kinetostat(
+        &dir.0,
+        &[
+            "simulate",
+            "--no-log",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--duration",
+            "0.3",
+        ],
+    );
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("three_member.toml: report_times")
+            && err.contains("report time 0.5 s is outside the run")
+            && !err.contains("--at"),
+        "{err}"
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--at", "0.7"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--at: report time 0.7 s"),
+        "{err}"
+    );
+}
+
+/// `--duration 0` is refused with the reason; so is a negative time step in scientific
+/// notation, by the program's own check, not by the argument parser.
+#[test]
+fn zero_duration_and_negative_dt_are_refused_in_words() {
+    let dir = TempDir::new("refuse");
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--duration", "0"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--duration: must be a positive number of seconds"),
+        "{err}"
+    );
+    for dt in ["-1e-3", "-1E-3", "-0.001"] {
+        let out = kinetostat(&dir.0, &["simulate", "--no-log", "--dt", dt]);
+        let err = text(&out.stderr);
+        assert!(
+            !out.status.success()
+                && err.contains("the time step must be a positive number of seconds, got -0.001")
+                && !err.contains("unexpected argument"),
+            "--dt {dt}: {err}"
+        );
+    }
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--at", "-2e-1"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("report time -0.2 s is outside the run"),
+        "{err}"
+    );
+}
+
+/// A report time between two steps is reported at the nearest step, and the note says which.
+#[test]
+fn a_report_time_between_steps_is_reported_at_the_nearest_and_said() {
+    let dir = TempDir::new("grid");
+    let out = kinetostat(
+        &dir.0,
+        &["simulate", "--no-log", "--json", "--at", "0.25003"],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // dt = 1e-4: 0.25003 s is 2500.3 steps; the nearest step is 2500, t = 0.25 s.
+    assert_eq!(report_times(&out), [0.25]);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(
+            "report time 0.25003 s is between two steps of 0.0001 s; reported at t = 0.25 s"
+        ),
+        "{err}"
+    );
+    // On the grid (to rounding), nothing is said.
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--at", "0.3"]);
+    assert!(!text(&out.stderr).contains("between two steps"));
+}
+
+/// `inspect` on a file that is not MCAP says it cannot read it and why.
+#[test]
+fn inspect_says_a_file_is_not_mcap() {
+    let dir = TempDir::new("inspect");
+    let f = dir.0.join("notes.mcap");
+    std::fs::write(&f, "hello\n").unwrap();
+    let out = kinetostat(&dir.0, &["inspect", "notes.mcap"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("notes.mcap: cannot read the run file: it is not an MCAP file")
+            && !err.contains("cannot write"),
+        "{err}"
+    );
+}
+
+/// Every path in a scenario file is relative to the file: the robot and the log alike.
+#[test]
+fn a_scenario_files_paths_are_relative_to_it() {
+    let dir = TempDir::new("paths");
+    let sub = dir.0.join("case");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::copy(
+        repo("robots/three_member.urdf"),
+        sub.join("three_member.urdf"),
+    )
+    .unwrap();
+    std::fs::write(
+        sub.join("run.toml"),
+        "robot = \"three_member.urdf\"\ndt = 1e-3\nduration = 0.01\n\
+         [joints.joint_a]\nmotion = \"0.1*t\"\n[log]\nout = \"logs/run.mcap\"\nmeshes = false\n",
+    )
+    .unwrap();
+    std::fs::create_dir_all(sub.join("logs")).unwrap();
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "case/run.toml", "-q"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        sub.join("logs/run.mcap").is_file(),
+        "the log is beside the file"
+    );
+    assert!(!dir.0.join("logs/run.mcap").exists());
+    // The command line's --out is relative to the working directory.
+    let out = kinetostat(
+        &dir.0,
+        &[
+            "simulate",
+            "--scenario",
+            "case/run.toml",
+            "-q",
+            "--out",
+            "here.mcap",
+            "--no-meshes",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(dir.0.join("here.mcap").is_file());
+}
