@@ -92,6 +92,9 @@ enum Command {
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
+        /// List every mesh that cannot be drawn (by default, one line counts them).
+        #[arg(long, short)]
+        verbose: bool,
     },
     /// Run a scenario over a grid of parameters (payloads, time scales, load magnitudes, link
     /// masses and lengths) in parallel, and write one row per run with its sizing report.
@@ -248,6 +251,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             plot,
             check_limits,
             quiet,
+            verbose,
         } => {
             // The model and scenario: a scenario file, the built-in one, or a URDF held still.
             let (model, mut scenario, file_times, file_log, mut packages) =
@@ -390,8 +394,24 @@ fn run(cli: Cli) -> Result<(), Error> {
                 eprintln!("kinetostat: plots written to {}", dir.display());
             }
             if let Some(s) = summary {
-                for w in &s.warnings {
+                // Meshes that cannot be drawn are one line unless --verbose: a robot
+                // description without its mesh package has one per link.
+                let (meshes, other): (Vec<&String>, Vec<&String>) = s
+                    .warnings
+                    .iter()
+                    .partition(|w| w.contains(": mesh \"") && w.ends_with("; it is not drawn"));
+                for w in other {
                     eprintln!("kinetostat: warning: {w}");
+                }
+                if verbose || meshes.len() == 1 {
+                    for w in &meshes {
+                        eprintln!("kinetostat: warning: {w}");
+                    }
+                } else if !meshes.is_empty() {
+                    eprintln!(
+                        "kinetostat: warning: {} meshes not found or not readable, so their links are drawn without them (--verbose lists them; --package-path DIR says where to look)",
+                        meshes.len()
+                    );
                 }
                 eprintln!(
                     "kinetostat: wrote {} ({} messages) and its layout {}; open both in Foxglove (Layouts > Import from file)",

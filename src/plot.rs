@@ -16,6 +16,9 @@ pub struct PlotData {
     pub analytic: Vec<Option<Vec<f64>>>,
     /// Per joint: constraint force and torque components (joint axes), 6 series.
     pub constraint: Vec<[Vec<f64>; 6]>,
+    /// The reference curve's name in the legends ("closed form" for the seed arm,
+    /// "reference (RNEA)", "reference (forward dynamics)").
+    pub reference_label: String,
 }
 
 impl PlotData {
@@ -29,6 +32,7 @@ impl PlotData {
                 .map(|j| analytic.contains(&j).then(Vec::new))
                 .collect(),
             constraint: (0..n).map(|_| Default::default()).collect(),
+            reference_label: "reference".to_string(),
         }
     }
 }
@@ -285,7 +289,7 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             }];
             if let Some(a) = &data.analytic[j] {
                 lines.push(Line {
-                    label: "closed form".to_string(),
+                    label: data.reference_label.clone(),
                     x: &data.t,
                     y: a,
                     markers: true,

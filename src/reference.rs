@@ -34,6 +34,15 @@ pub enum ReferenceKind {
 }
 
 impl ReferenceKind {
+    /// Its name in a plot's legend: "closed form" only for the seed arm's.
+    pub fn label(self) -> &'static str {
+        match self {
+            ReferenceKind::ClosedForm => "closed form",
+            ReferenceKind::Rnea => "reference (RNEA)",
+            ReferenceKind::ForwardDynamics => "reference (forward dynamics)",
+        }
+    }
+
     /// A description for people.
     pub fn describe(self) -> &'static str {
         match self {

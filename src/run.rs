@@ -254,6 +254,7 @@ pub fn simulate_with(
     let mut tracker = ErrorTracker::new(&model);
     tracker.mark_free(&scenario);
     let mut sizing = SizingTracker::new(&model);
+    sizing.mark_motors(&model, &scenario);
     let use_reference = !options.skip_reference;
     let mut times = Vec::new();
     let (dt, duration, n) = (scenario.dt, scenario.duration, scenario.num_steps());
@@ -300,10 +301,12 @@ pub fn simulate_with(
         None => None,
     };
     let all_joints: Vec<usize> = (0..model.joints.len()).collect();
-    let mut plot = options
-        .plot
-        .as_ref()
-        .map(|_| crate::plot::PlotData::new(&model, if use_reference { &all_joints } else { &[] }));
+    let mut plot = options.plot.as_ref().map(|_| {
+        let mut p =
+            crate::plot::PlotData::new(&model, if use_reference { &all_joints } else { &[] });
+        p.reference_label = reference.kind().label().to_string();
+        p
+    });
     // About a thousand points a line: smooth to the eye, small files.
     let plot_stride = (n / 1000).max(1);
     let outcome = sim.run(|r| {

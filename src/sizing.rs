@@ -114,7 +114,12 @@ pub struct JointSizing {
     pub peak_impact_force: Peak,
     /// The largest |moment| impulse (N·m·s) the joint passed in one impact, and when.
     pub peak_impact_moment: Peak,
-    /// The peak |effort| against `<limit effort>`, where the URDF gives one.
+    /// False for a joint without a motor: a fixed joint, a passive one, or a mimic follower of
+    /// a free leader (whose "effort" is only its damping or what its coupling passes, so it has
+    /// no effort verdict).
+    pub motor: bool,
+    /// The peak |effort| against `<limit effort>`, where the URDF gives one and the joint has
+    /// a motor.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effort_limit: Option<LimitCheck>,
     /// The peak |velocity| against `<limit velocity>`, where the URDF gives one.
@@ -205,6 +210,8 @@ impl Sizing {
                 let verdict = if !j.has_rating() {
                     if j.kind == "fixed" {
                         "-".to_string()
+                    } else if !j.motor {
+                        "no motor (passive)".to_string()
                     } else {
                         "no <limit effort/velocity>".to_string()
                     }
@@ -221,6 +228,7 @@ impl Sizing {
                                 )
                             })
                         })
+                        .chain((!j.motor).then(|| "no motor (passive)".to_string()))
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
@@ -343,6 +351,8 @@ struct Acc {
 #[derive(Clone, Debug)]
 pub struct SizingTracker {
     acc: Vec<Acc>,
+    /// Per joint: false where it has no motor (see [`JointSizing::motor`]).
+    motor: Vec<bool>,
     t0: Option<f64>,
     t1: f64,
 }
@@ -352,8 +362,22 @@ impl SizingTracker {
     pub fn new(model: &Model) -> Self {
         SizingTracker {
             acc: vec![Acc::default(); model.joints.len()],
+            motor: vec![true; model.joints.len()],
             t0: None,
             t1: 0.0,
+        }
+    }
+
+    /// Marks the joints of `scenario` that have no motor: passive ones (an effort of constant
+    /// 0) and mimic followers of free leaders. Their effort gets no verdict against
+    /// `<limit effort>`.
+    pub fn mark_motors(&mut self, model: &Model, scenario: &crate::scenario::Scenario) {
+        use crate::scenario::Drive;
+        for (j, d) in scenario.drives.iter().enumerate() {
+            if let Drive::Effort { effort, .. } = d {
+                let passive = effort.is_constant() && effort.value(0.0).is_ok_and(|e| e == 0.0);
+                self.motor[j] = !(passive || model.joints[j].mimic.is_some());
+            }
         }
     }
 
@@ -409,7 +433,8 @@ impl SizingTracker {
             .joints
             .iter()
             .zip(&self.acc)
-            .map(|(joint, a)| {
+            .zip(&self.motor)
+            .map(|((joint, a), &motor)| {
                 let fixed = joint.kind == JointKind::Fixed;
                 let rms = if duration > 0.0 {
                     (a.sq / duration).sqrt()
@@ -418,7 +443,7 @@ impl SizingTracker {
                 };
                 let (effort_limit, velocity_limit) = match (&joint.limit, fixed) {
                     (Some(l), false) => (
-                        LimitCheck::new(l.effort, a.peak_effort.value),
+                        LimitCheck::new(l.effort, a.peak_effort.value).filter(|_| motor),
                         LimitCheck::new(l.velocity, a.peak_velocity.value),
                     ),
                     _ => (None, None),
@@ -443,6 +468,7 @@ impl SizingTracker {
                     stop_impulse: a.stop_impulse,
                     peak_impact_force: a.peak_impact_force,
                     peak_impact_moment: a.peak_impact_moment,
+                    motor: motor && !fixed,
                     effort_limit,
                     velocity_limit,
                 }

@@ -930,7 +930,15 @@ impl SweepResult {
                 rec.push(r.max_relative_error.map(num).unwrap_or_default());
                 for j in 0..self.joints.len() {
                     match &r.sizing {
-                        Some(s) => rec.extend(joint_columns(&s.joints[j]).iter().map(|c| num(c.1))),
+                        // Times are step multiples k·dt: printed as such (0.95, not the
+                        // 0.9500000000000001 that 19 × 0.05 is in binary).
+                        Some(s) => rec.extend(joint_columns(&s.joints[j]).iter().map(|c| {
+                            if c.0.ends_with("_t") && !c.1.is_nan() {
+                                crate::text::short(c.1)
+                            } else {
+                                num(c.1)
+                            }
+                        })),
                         None => {
                             rec.extend(std::iter::repeat_n(String::new(), COLUMN_SUFFIXES.len()))
                         }

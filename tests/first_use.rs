@@ -225,3 +225,170 @@ fn a_scenario_files_paths_are_relative_to_it() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(dir.0.join("here.mcap").is_file());
 }
+
+/// Meshes that cannot be drawn are one summary line; `--verbose` lists each.
+#[test]
+fn missing_meshes_are_one_line_unless_verbose() {
+    let dir = TempDir::new("meshes");
+    let ur5 = repo("robots/ur5.toml");
+    let run = |verbose: bool| {
+        let mut args = vec![
+            "simulate",
+            "--scenario",
+            ur5.to_str().unwrap(),
+            "--duration",
+            "0.002",
+            "--out",
+            "ur5.mcap",
+            "-q",
+        ];
+        if verbose {
+            args.push("--verbose");
+        }
+        let out = kinetostat(&dir.0, &args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stderr)
+    };
+    let listed = run(true);
+    let each = listed
+        .lines()
+        .filter(|l| l.contains(": mesh \"") && l.ends_with("it is not drawn"))
+        .count();
+    // robots/ur5.urdf names a mesh in each of its 7 <visual> elements, from a ROS package that
+    // is not installed here.
+    let visuals = std::fs::read_to_string(repo("robots/ur5.urdf"))
+        .unwrap()
+        .matches("<visual>")
+        .count();
+    assert_eq!(each, visuals, "{listed}");
+    let quiet = run(false);
+    assert!(
+        quiet.contains(&format!(
+            "warning: {visuals} meshes not found or not readable"
+        )) && quiet.contains("--verbose lists them")
+            && !quiet.contains("it is not drawn"),
+        "{quiet}"
+    );
+}
+
+/// The reference is named for what it is: "closed form" only for the seed arm; the UR5's is
+/// "reference (RNEA)", in the plots and in the JSON.
+#[test]
+fn the_reference_is_named_for_what_it_is() {
+    let dir = TempDir::new("reference");
+    let ur5 = repo("robots/ur5.toml");
+    for (args, label, kind) in [
+        (
+            vec!["--scenario", ur5.to_str().unwrap(), "--duration", "0.002"],
+            "reference (RNEA)",
+            "rnea",
+        ),
+        (vec!["--duration", "0.002"], "closed form", "closed_form"),
+    ] {
+        let plots = dir.0.join(kind);
+        let mut all = vec![
+            "simulate",
+            "--no-log",
+            "--json",
+            "--plot",
+            plots.to_str().unwrap(),
+        ];
+        all.extend(args);
+        let out = kinetostat(&dir.0, &all);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["reference"], kind);
+        let mut labelled = 0;
+        for f in std::fs::read_dir(&plots).unwrap() {
+            let p = f.unwrap().path();
+            if p.extension().is_some_and(|e| e == "svg") {
+                let svg = std::fs::read_to_string(&p).unwrap();
+                if svg.contains(label) {
+                    labelled += 1;
+                }
+                if label != "closed form" {
+                    assert!(!svg.contains("closed form"), "{}", p.display());
+                }
+            }
+        }
+        assert!(labelled > 0, "no plot names the {label}");
+    }
+}
+
+/// A passive joint has no motor, so its "effort" (its damping) gets no verdict against
+/// `<limit effort>`; its velocity still does.
+#[test]
+fn passive_joints_get_no_effort_verdict() {
+    let dir = TempDir::new("passive");
+    let file = repo("robots/ur5_hybrid.toml");
+    let out = kinetostat(
+        &dir.0,
+        &[
+            "simulate",
+            "--no-log",
+            "--json",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--duration",
+            "0.01",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let toml = std::fs::read_to_string(&file).unwrap();
+    let mut passive = 0;
+    for j in v["sizing"]["joints"].as_array().unwrap() {
+        let name = j["name"].as_str().unwrap();
+        if j["type"] == "fixed" {
+            assert_eq!(j["motor"], false, "{name}");
+            continue;
+        }
+        let is_passive = toml.contains(&format!("[joints.{name}]\npassive = true"));
+        assert_eq!(j["motor"], !is_passive, "{name}");
+        assert_eq!(j.get("effort_limit").is_some(), !is_passive, "{name}");
+        assert!(j.get("velocity_limit").is_some(), "{name}");
+        passive += usize::from(is_passive);
+    }
+    assert_eq!(passive, 3, "ur5_hybrid.toml has three passive joints");
+}
+
+/// A sweep's times are step multiples and print as such, not with binary rounding's tails.
+#[test]
+fn sweep_times_print_as_step_multiples() {
+    let dir = TempDir::new("sweeptimes");
+    std::fs::write(
+        dir.0.join("base.toml"),
+        format!(
+            "robot = {:?}\ndt = 0.05\nduration = 1.0\n[joints.joint_a]\nmotion = \"0.3*t^2\"\n\
+             [joints.joint_b]\nmotion = \"0.5 + 0.1*t^3\"\n[log]\nenabled = false\n",
+            repo("robots/three_member.urdf").display()
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.0.join("sweep.toml"),
+        "scenario = \"base.toml\"\nout = \"rows.csv\"\n[[vary]]\nparameter = \"payload\"\nlink = \"member3\"\npoint = [0.0, 0.0, 0.0]\nvalues = [0.0, 0.5]\n",
+    )
+    .unwrap();
+    let out = kinetostat(&dir.0, &["sweep", "sweep.toml", "-q"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.0.join("rows.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut times = 0;
+    for line in lines {
+        for (h, cell) in header.iter().zip(line.split(',')) {
+            if h.ends_with("_t") && !cell.is_empty() {
+                let t: f64 = cell.parse().unwrap();
+                let k = (t / 0.05).round();
+                // The text is the step's time as one writes it: k·0.05 with at most 2 decimals.
+                assert_eq!(cell, format!("{}", (k * 5.0) / 100.0), "{h}");
+                assert!(cell.len() <= 4, "{h} = {cell}");
+                times += 1;
+            }
+        }
+    }
+    // Both efforts grow over the run: their peaks are at the end, t = 1 = 20 × 0.05.
+    assert!(times > 0);
+    assert!(csv.contains(",1,") || csv.contains(",1\n"), "{csv}");
+}

@@ -741,12 +741,12 @@ fn a_missing_mesh_warns_and_the_run_succeeds() {
     assert_eq!(models.len(), 1);
     assert_eq!(models[0].data, fixture_bytes("tetra.stl"));
 
-    // The binary prints them and succeeds.
+    // The binary prints them (with --verbose; one summary line without) and succeeds.
     let o = binary()
         .current_dir(&dir)
         .arg("simulate")
         .arg(&path)
-        .args(["--duration", "0.002", "--quiet", "--out"])
+        .args(["--duration", "0.002", "--quiet", "--verbose", "--out"])
         .arg(dir.join("run2.mcap"))
         .output()
         .unwrap();
