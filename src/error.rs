@@ -54,10 +54,10 @@ pub enum Error {
     #[error("{what} (--check-limits); see the report")]
     LimitsExceeded { what: String },
     /// The run was interrupted (Ctrl-C).
-    #[error("interrupted at t = {time} s")]
+    #[error("interrupted at t = {} s", crate::text::short(*.time))]
     Interrupted { time: f64 },
     /// The simulation produced a non-finite state.
-    #[error("the simulation diverged at step {step} (t = {time} s): {message}")]
+    #[error("the simulation diverged at step {step} (t = {} s): {message}", crate::text::short(*.time))]
     Diverged {
         step: usize,
         time: f64,

@@ -152,9 +152,10 @@ pub struct TimeFunction {
     /// pass), where it was verified against exmex's three expressions.
     jet: Option<crate::compiled::Compiled>,
     constant: f64,
-    /// The expression has piecewise functions: `jet` is its only program (no exmex
-    /// expressions), giving the value and both derivatives.
-    piecewise: bool,
+    /// `jet` is the expression's only program (no exmex expressions), giving the value and
+    /// both derivatives: an expression with piecewise functions, or a smooth one exmex cannot
+    /// differentiate (`cbrt`, `atan2`).
+    own: bool,
     /// A spline through samples instead of an expression.
     table: Option<std::sync::Arc<crate::table::TableLaw>>,
     /// The function is `scale · base(t) + offset` (a `<mimic>` of another law).
@@ -243,10 +244,11 @@ impl TimeFunction {
                 }));
             }
         };
-        if let Err(message) = own {
+        let own = match own {
+            Ok(c) => c,
             // exmex reads what ours does not.
-            return Err(err(worded(message)));
-        }
+            Err(message) => return Err(err(worded(message))),
+        };
         let vars = expr.var_names().to_vec();
         match vars.as_slice() {
             [] => {
@@ -262,7 +264,7 @@ impl TimeFunction {
                     fast: [None, None, None],
                     jet: None,
                     constant: c,
-                    piecewise: false,
+                    own: false,
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
@@ -284,7 +286,7 @@ impl TimeFunction {
                     fast,
                     jet: None,
                     constant: 0.0,
-                    piecewise: false,
+                    own: false,
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
@@ -293,7 +295,14 @@ impl TimeFunction {
                 })
             }
             [v] if v == "t" => {
-                let d = differentiate(&expr).map_err(err)?;
+                // A smooth function exmex has no derivative for (cbrt, atan2): the jets have.
+                let d = match differentiate(&expr) {
+                    Ok(d) => d,
+                    Err(_) if own.uses_variable() => {
+                        return TimeFunction::from_program(text, context, own).map_err(err);
+                    }
+                    Err(e) => return Err(err(e)),
+                };
                 let (d1, d2) = *d;
                 let exprs = Box::new([expr, d1, d2]);
                 let fast = std::array::from_fn(|k| {
@@ -310,7 +319,7 @@ impl TimeFunction {
                     fast,
                     jet,
                     constant: 0.0,
-                    piecewise: false,
+                    own: false,
                     table: None,
                     scale: 1.0,
                     offset: 0.0,
@@ -356,7 +365,7 @@ impl TimeFunction {
             fast: [None, None, None],
             jet: Some(program),
             constant: 0.0,
-            piecewise: true,
+            own: true,
             table: None,
             scale: 1.0,
             offset: 0.0,
@@ -373,7 +382,7 @@ impl TimeFunction {
             fast: [None, None, None],
             jet: None,
             constant: value,
-            piecewise: false,
+            own: false,
             table: None,
             scale: 1.0,
             offset: 0.0,
@@ -390,7 +399,7 @@ impl TimeFunction {
             fast: [None, None, None],
             jet: None,
             constant: 0.0,
-            piecewise: false,
+            own: false,
             table: Some(std::sync::Arc::new(table)),
             scale: 1.0,
             offset: 0.0,
@@ -426,12 +435,12 @@ impl TimeFunction {
 
     /// True if the function does not depend on t.
     pub fn is_constant(&self) -> bool {
-        self.exprs.is_none() && self.table.is_none() && !self.piecewise
+        self.exprs.is_none() && self.table.is_none() && !self.own
     }
 
     /// True if the expression has piecewise functions (a kink or a jump is possible).
     pub fn is_piecewise(&self) -> bool {
-        self.piecewise
+        self.own && self.jet.as_ref().is_some_and(|j| j.piecewise())
     }
 
     fn eval_k(&self, k: usize, t: f64) -> Result<f64> {
@@ -470,7 +479,7 @@ impl TimeFunction {
             });
         }
         let v = match &self.exprs {
-            None if self.piecewise => match self.jet.as_ref().and_then(|j| j.eval_jet(t)) {
+            None if self.own => match self.jet.as_ref().and_then(|j| j.eval_jet(t)) {
                 Some(jet) if k == 0 => jet[0],
                 Some(jet) => jet[k],
                 None => f64::NAN,
@@ -505,9 +514,9 @@ impl TimeFunction {
     /// The context of a run-time error at time `t`.
     fn at(&self, t: f64) -> String {
         if self.origin.is_empty() {
-            format!("at t = {t} s")
+            format!("at t = {} s", crate::text::short(t))
         } else {
-            format!("{}, at t = {t} s", self.origin)
+            format!("{}, at t = {} s", self.origin, crate::text::short(t))
         }
     }
 
@@ -567,7 +576,7 @@ impl TimeFunction {
     /// a velocity change beyond twice that, and beyond rounding, is a jump. The position
     /// likewise with the velocities.
     pub fn first_jump(&self, dt: f64, n: usize) -> Option<Jump> {
-        if !self.piecewise {
+        if !self.is_piecewise() {
             return None;
         }
         let at = |k: usize| self.eval3(k as f64 * dt).ok();
@@ -650,6 +659,34 @@ mod constant_tests {
                 (v - q).abs() < 1e-14 && (d1 - qd).abs() < 1e-14,
                 "{t}: {v} {d1}"
             );
+        }
+    }
+
+    /// Smooth functions exmex has no derivative for (cbrt, atan2) are differentiated by the jets,
+    /// against the hand derivatives.
+    #[test]
+    fn cbrt_and_atan2_laws_have_their_derivatives() {
+        let f = TimeFunction::parse("cbrt(t + 1)", "test").unwrap();
+        let g = TimeFunction::parse("atan2(t, 2)", "test").unwrap();
+        assert!(!f.is_piecewise() && !g.is_piecewise());
+        for t in [0.0, 0.3, 1.7] {
+            let x: f64 = t + 1.0;
+            let want = (
+                x.cbrt(),
+                x.powf(-2.0 / 3.0) / 3.0,
+                -2.0 / 9.0 * x.powf(-5.0 / 3.0),
+            );
+            let got = f.eval3(t).unwrap();
+            for (a, b) in [(got.0, want.0), (got.1, want.1), (got.2, want.2)] {
+                assert!((a - b).abs() < 1e-14, "cbrt at {t}: {got:?} {want:?}");
+            }
+            // atan(t/2): 2/(4 + t²), −4t/(4 + t²)².
+            let d = 4.0 + t * t;
+            let want = ((t / 2.0).atan(), 2.0 / d, -4.0 * t / (d * d));
+            let got = g.eval3(t).unwrap();
+            for (a, b) in [(got.0, want.0), (got.1, want.1), (got.2, want.2)] {
+                assert!((a - b).abs() < 1e-14, "atan2 at {t}: {got:?} {want:?}");
+            }
         }
     }
 }

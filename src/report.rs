@@ -267,7 +267,7 @@ impl RunReport {
         );
         let _ = writeln!(s, "  convention: {}", self.convention);
         for tr in &self.times {
-            let _ = writeln!(s, "\nt = {} s", unsigned_zero(tr.t));
+            let _ = writeln!(s, "\nt = {} s", crate::text::short(tr.t));
             if let Some(seed) = &tr.seed {
                 let header = ["control effort", "simulated", "analytic", "difference"];
                 let rows = [

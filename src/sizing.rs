@@ -295,7 +295,7 @@ impl Sizing {
                 j.name,
                 fixed(j.peak_stop_load.value, 6),
                 j.effort_unit,
-                unsigned_zero(j.peak_stop_load.time),
+                crate::text::short(j.peak_stop_load.time),
                 fixed(j.stop_impulse, 6),
                 j.effort_unit
             );
@@ -311,7 +311,7 @@ impl Sizing {
                 j.name,
                 fixed(j.peak_impact_force.value, 6),
                 fixed(j.peak_impact_moment.value, 6),
-                unsigned_zero(j.peak_impact_force.time)
+                crate::text::short(j.peak_impact_force.time)
             );
         }
         s

@@ -125,7 +125,7 @@ pub struct Sweep {
 /// A sweep file, read.
 pub struct SweepFile {
     pub sweep: Sweep,
-    /// The results file the sweep file names, resolved against the working directory.
+    /// The results file the sweep file names, relative to the sweep file.
     pub out: Option<PathBuf>,
 }
 
