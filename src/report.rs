@@ -387,7 +387,7 @@ impl RunReport {
         if let Some(errs) = &self.max_error {
             let _ = writeln!(
                 s,
-                "\nlargest |simulated - reference| over all {} steps; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
+                "\nlargest |simulated - reference| over all {} instants (t = 0 and every step); reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
                 self.steps + 1,
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
