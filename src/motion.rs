@@ -623,7 +623,7 @@ fn lowercase_constants(text: &str) -> String {
         match word.as_str() {
             "pi" => out.push_str("PI"),
             "tau" => out.push_str("TAU"),
-            "e" => out.push_str("E"),
+            "e" => out.push('E'),
             w => out.push_str(w),
         }
         word.clear();

@@ -91,6 +91,39 @@ fn the_double_pendulum() {
     check("double_pendulum.toml");
 }
 
+/// The gripper whose right finger is a `<mimic>` of the left, with piecewise laws and a step
+/// load: every joint, the follower included, against the reference at every step; and the grip
+/// force after the jaws close is what holds the part: each finger's actuation balances the
+/// part's 15 N along its axis (the fingers do not accelerate along their axes then, and the
+/// wrist's turn acts across them).
+#[test]
+fn the_gripper_with_a_mimic_finger() {
+    check("gripper.toml");
+    let f = ScenarioFile::read(&robots().join("gripper.toml")).unwrap();
+    let model = Arc::new(f.model);
+    let (l, r) = (
+        model.joint_index("left_finger_joint").unwrap(),
+        model.joint_index("right_finger_joint").unwrap(),
+    );
+    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap();
+    let mut checked = 0;
+    sim.run(|s| {
+        // From 0.4 s the jaws are still (the smoothstep has ended) and the wrist is still
+        // until 0.5 s: only gravity (across the axes) and the part act.
+        if s.time > 0.4 + 1e-9 && s.time < 0.5 - 1e-9 {
+            let (al, ar) = (s.wrenches[l].actuation, s.wrenches[r].actuation);
+            // The part pushes the left finger along +Y (its axis) by 15 N: the joint pulls
+            // back by 15 N; the right finger mirrored.
+            assert!((al + 15.0).abs() < 1e-9, "t = {}: left {al}", s.time);
+            assert!((ar - 15.0).abs() < 1e-9, "t = {}: right {ar}", s.time);
+            checked += 1;
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(checked, 99);
+}
+
 /// The passive double pendulum (both joints free, let go from rest): its mechanical energy,
 /// computed here from the model's masses, inertias and rapier's link poses (velocities by central
 /// differences of the poses), stays at its initial value up to the integrator's error.
