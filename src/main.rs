@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use kinetostat::model::{InertiaPolicy, LoadOptions, Model, WarningKind};
 use kinetostat::scenario_file::{LogSpec, ScenarioFile, hold_still_scenario};
 use kinetostat::{Error, seed};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -98,9 +98,20 @@ enum Command {
     },
     /// Run a scenario over a grid of parameters (payloads, time scales, load magnitudes, link
     /// masses and lengths) in parallel, and write one row per run with its sizing report.
+    ///
+    /// `sweep FILE --shard K/N` runs the K-th of N slices of the grid (for batch schedulers:
+    /// Slurm job arrays, Kubernetes Indexed Jobs); `sweep merge PART.csv... --out FILE.csv` joins
+    /// the parts into the whole sweep's results, as one unsharded run writes them.
     Sweep {
-        /// A sweep file (TOML), e.g. robots/three_member_sweep.toml.
-        file: PathBuf,
+        /// A sweep file (TOML), e.g. robots/three_member_sweep.toml; or `merge` followed by the
+        /// parts' CSV files.
+        #[arg(required = true, num_args = 1.., value_name = "FILE")]
+        files: Vec<PathBuf>,
+        /// Run only the K-th of N deterministic, balanced slices of the grid (1 <= K <= N): the
+        /// grid points whose index is K-1 modulo N. Default output: the sweep's CSV name with
+        /// .part-K-of-N before .csv.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
         /// The CSV file to write (default: the sweep file's `out`, relative to the sweep file,
         /// else SWEEP.csv in the working directory, where SWEEP is the sweep file's name). A JSON file with
         /// the same rows is written next to it, with the extension .json.
@@ -432,7 +443,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             Ok(())
         }
         Command::Sweep {
-            file,
+            files,
+            shard,
             out,
             mcap_dir,
             plot,
@@ -441,13 +453,43 @@ fn run(cli: Cli) -> Result<(), Error> {
             quiet,
             load,
         } => {
+            if files[0] == Path::new("merge") {
+                return merge_sweep(&files[1..], out, plot, shard, mcap_dir, jobs);
+            }
+            if files.len() > 1 {
+                return Err(Error::scenario(
+                    "sweep",
+                    format!(
+                        "takes one sweep file, got {} (to join the parts of a sharded sweep: kinetostat sweep merge PART.csv... --out FILE.csv)",
+                        files.len()
+                    ),
+                ));
+            }
+            let file = files[0].clone();
+            let shard = shard
+                .as_deref()
+                .map(kinetostat::sweep::Shard::parse)
+                .transpose()?;
             let sweep = kinetostat::sweep::SweepFile::read_with(&file, load.policy())?;
             load.print(&sweep.sweep.model);
-            let out = out.or_else(|| sweep.out.clone()).unwrap_or_else(|| {
+            let whole = sweep.out.clone().unwrap_or_else(|| {
                 PathBuf::from(format!(
                     "{}.csv",
                     file.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
                 ))
+            });
+            let out = out.unwrap_or_else(|| match shard {
+                // Each slice's part beside where the whole sweep's results would go.
+                Some(s) => whole.with_file_name(format!(
+                    "{}.part-{}-of-{}.csv",
+                    whole
+                        .file_stem()
+                        .and_then(|x| x.to_str())
+                        .unwrap_or("sweep"),
+                    s.k,
+                    s.n
+                )),
+                None => whole,
             });
             let json = out.with_extension("json");
             if json == out {
@@ -482,6 +524,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 jobs,
                 mcap_dir,
                 progress: Some(&progress),
+                shard,
             };
             let result = sweep.run(&options);
             bar.finish();
@@ -498,7 +541,11 @@ fn run(cli: Cli) -> Result<(), Error> {
                 );
             }
             eprintln!(
-                "kinetostat: {} runs ({} failed) in {:.2} s on {} threads; wrote {} and {}",
+                "kinetostat: {}{} runs ({} failed) in {:.2} s on {} threads; wrote {} and {}",
+                result
+                    .shard
+                    .map(|s| format!("shard {}/{} of a grid of {}: ", s.k, s.n, result.grid_size))
+                    .unwrap_or_default(),
                 result.rows.len(),
                 result.failed(),
                 result.elapsed_s,
@@ -522,6 +569,73 @@ fn run(cli: Cli) -> Result<(), Error> {
             Ok(())
         }
     }
+}
+
+/// `sweep merge PART.csv... --out FILE.csv`: the parts of a sharded sweep joined, written as
+/// the whole sweep writes its results (CSV, JSON beside it, the summary, the plots).
+fn merge_sweep(
+    parts: &[PathBuf],
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+    shard: Option<String>,
+    mcap_dir: Option<PathBuf>,
+    jobs: Option<usize>,
+) -> Result<(), Error> {
+    if shard.is_some() || mcap_dir.is_some() || jobs.is_some() {
+        return Err(Error::scenario(
+            "sweep merge",
+            "--shard, --mcap-dir and --jobs are for running a sweep, not for merging its parts",
+        ));
+    }
+    let Some(out) = out else {
+        return Err(Error::scenario(
+            "sweep merge",
+            "give the merged results' file with --out FILE.csv",
+        ));
+    };
+    let json = out.with_extension("json");
+    if json == out {
+        return Err(Error::scenario(
+            "--out",
+            format!(
+                "{}: give the CSV file's name; the JSON is written beside it with the extension .json",
+                out.display()
+            ),
+        ));
+    }
+    if parts
+        .iter()
+        .any(|p| *p == out || p.with_extension("json") == json)
+    {
+        return Err(Error::scenario(
+            "--out",
+            format!(
+                "{} is one of the parts: merge into another file",
+                out.display()
+            ),
+        ));
+    }
+    let result = kinetostat::sweep::SweepResult::merge(parts)?;
+    result.write_csv(&out)?;
+    result.write_json(&json)?;
+    print!("{}", result.summary_table());
+    if let Some(dir) = &plot {
+        let files = result.write_plots(dir)?;
+        eprintln!(
+            "kinetostat: {} plot files written to {}",
+            files.len(),
+            dir.display()
+        );
+    }
+    eprintln!(
+        "kinetostat: merged {} parts: {} runs ({} failed); wrote {} and {}",
+        parts.len(),
+        result.rows.len(),
+        result.failed(),
+        out.display(),
+        json.display()
+    );
+    Ok(())
 }
 
 /// A progress bar on stderr, shown only when stderr is a terminal, `--quiet` is not given and

@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use crate::motion::TimeFunction;
+use crate::text::short;
 use nalgebra::Vector3;
 
 /// How one joint moves.
@@ -190,8 +191,18 @@ impl Scenario {
                         return Err(Error::scenario(
                             ctx,
                             format!(
-                                "mimics joint \"{leader}\" (q = {} q_leader + {}) but starts at q0 = {qf}, v0 = {vf} instead of {q}, {v}",
-                                m.multiplier, m.offset
+                                "mimics joint \"{leader}\" (q = {} q_leader + {}) but starts at q0 = {} {u}, v0 = {} {u}/s instead of {} {u}, {} {u}/s",
+                                short(m.multiplier),
+                                short(m.offset),
+                                short(*qf),
+                                short(*vf),
+                                short(q),
+                                short(v),
+                                u = if joint.kind.is_rotational() {
+                                    "rad"
+                                } else {
+                                    "m"
+                                },
                             ),
                         ));
                     }

@@ -30,7 +30,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 
 /// A peak value and when it occurred.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct Peak {
     /// The largest magnitude.
     pub value: f64,
@@ -58,7 +58,7 @@ impl Peak {
 }
 
 /// A joint's peak against one of its URDF ratings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct LimitCheck {
     /// The rating from `<limit>` (N·m or N; rad/s or m/s).
     pub limit: f64,
@@ -82,13 +82,13 @@ impl LimitCheck {
 }
 
 /// One joint's sizing numbers over a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct JointSizing {
     pub name: String,
     #[serde(rename = "type")]
-    pub kind: &'static str,
+    pub kind: std::borrow::Cow<'static, str>,
     /// Unit of the effort: "N*m" (revolute, continuous), "N" (prismatic), "" (fixed).
-    pub effort_unit: &'static str,
+    pub effort_unit: std::borrow::Cow<'static, str>,
     /// Peak |effort| (N·m or N).
     pub peak_effort: Peak,
     /// RMS effort over the run (N·m or N).
@@ -140,7 +140,7 @@ impl JointSizing {
 }
 
 /// A whole run's sizing report.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Sizing {
     /// The time span integrated over (s).
     pub duration: f64,
@@ -450,12 +450,13 @@ impl SizingTracker {
                 };
                 JointSizing {
                     name: joint.name.clone(),
-                    kind: joint.kind.as_str(),
+                    kind: joint.kind.as_str().into(),
                     effort_unit: match joint.kind {
                         JointKind::Fixed => "",
                         JointKind::Prismatic => "N",
                         _ => "N*m",
-                    },
+                    }
+                    .into(),
                     peak_effort: a.peak_effort,
                     rms_effort: rms,
                     peak_velocity: a.peak_velocity,

@@ -138,10 +138,56 @@ pub struct SweepOptions<'a> {
     pub mcap_dir: Option<PathBuf>,
     /// Called with (runs done, total runs) as runs finish, from any worker thread.
     pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+    /// Run only the K-th of N slices of the grid, `Some(Shard { k, n })` (see [`Shard`]).
+    pub shard: Option<Shard>,
+}
+
+/// The K-th of N deterministic, balanced slices of a sweep's grid, 1 ≤ K ≤ N: the grid points
+/// whose index i has i mod N = K − 1. Every point is in exactly one slice, the slices' sizes
+/// differ by at most one, and each takes points from all over the grid, so the slow corners of
+/// a grid (the longest time scales, say) are spread over the slices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl Shard {
+    /// Reads `K/N` (as `--shard` takes it).
+    pub fn parse(text: &str) -> Result<Shard> {
+        let bad = |why: &str| {
+            Error::scenario(
+                "--shard",
+                format!(
+                    "{text:?} {why}: give K/N with 1 <= K <= N, e.g. --shard 3/8 for the third of eight slices"
+                ),
+            )
+        };
+        let (k, n) = text
+            .split_once('/')
+            .ok_or_else(|| bad("is not of the form K/N"))?;
+        let (k, n): (usize, usize) = (
+            k.trim()
+                .parse()
+                .map_err(|_| bad("does not start with a whole number K"))?,
+            n.trim()
+                .parse()
+                .map_err(|_| bad("does not end with a whole number N"))?,
+        );
+        if n == 0 || k == 0 || k > n {
+            return Err(bad("is out of range"));
+        }
+        Ok(Shard { k, n })
+    }
+
+    /// True if grid point `index` is in this slice.
+    pub fn holds(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
+    }
 }
 
 /// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RunStatus {
     /// Finished within every rating.
@@ -163,7 +209,7 @@ impl RunStatus {
 }
 
 /// One run of a sweep.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Position in the grid (the first parameter varies slowest).
     pub index: usize,
@@ -195,6 +241,10 @@ pub struct SweepResult {
     pub threads: usize,
     /// Wall-clock time of the runs (s).
     pub elapsed_s: f64,
+    /// The number of points of the whole grid (`rows` holds them all unless a shard ran).
+    pub grid_size: usize,
+    /// The slice of the grid that ran, for a sharded sweep.
+    pub shard: Option<Shard>,
 }
 
 /// The largest grid a sweep runs.
@@ -735,10 +785,13 @@ impl Sweep {
                 message: e.to_string(),
             })?;
         }
-        let n = self.len();
+        let indices: Vec<usize> = (0..self.len())
+            .filter(|&i| options.shard.is_none_or(|s| s.holds(i)))
+            .collect();
+        let n = indices.len();
         let done = AtomicUsize::new(0);
         let start = std::time::Instant::now();
-        let work = |i: usize| {
+        let work = |&i: &usize| {
             let row = self.run_one(i, options.mcap_dir.as_deref());
             let k = done.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(p) = options.progress {
@@ -747,7 +800,7 @@ impl Sweep {
             row
         };
         let (rows, threads) = match options.jobs {
-            Some(1) => ((0..n).map(work).collect::<Vec<_>>(), 1),
+            Some(1) => (indices.iter().map(work).collect::<Vec<_>>(), 1),
             jobs => {
                 use rayon::prelude::*;
                 let pool = rayon::ThreadPoolBuilder::new()
@@ -759,7 +812,7 @@ impl Sweep {
                     .map_err(|e| Error::scenario("--jobs", e.to_string()))?;
                 let threads = pool.current_num_threads();
                 (
-                    pool.install(|| (0..n).into_par_iter().map(work).collect::<Vec<_>>()),
+                    pool.install(|| indices.par_iter().map(work).collect::<Vec<_>>()),
                     threads,
                 )
             }
@@ -770,6 +823,8 @@ impl Sweep {
             rows,
             threads,
             elapsed_s: start.elapsed().as_secs_f64(),
+            grid_size: self.len(),
+            shard: options.shard,
         })
     }
 }
@@ -866,6 +921,21 @@ fn short(x: f64) -> String {
     }
 }
 
+/// A sweep's JSON file: what [`SweepResult::write_json`] writes and
+/// [`SweepResult::merge`] reads back.
+#[derive(Serialize, Deserialize)]
+struct Out {
+    parameters: Vec<String>,
+    joints: Vec<String>,
+    grid_size: usize,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    shard: Option<Shard>,
+    /// Recomputed from the rows when read back.
+    #[serde(skip_deserializing)]
+    worst: Vec<Worst>,
+    rows: Vec<Row>,
+}
+
 /// The worst case of one quantity over a sweep.
 #[derive(Clone, Debug, Serialize)]
 pub struct Worst {
@@ -878,12 +948,139 @@ pub struct Worst {
 }
 
 impl SweepResult {
+    /// Joins the parts of a sharded sweep: each part is the CSV that `sweep --shard K/N` wrote,
+    /// and what is read is the JSON written beside it (same name, `.json`), which holds every
+    /// number of its rows exactly. Every grid point must be in exactly one part, and the parts
+    /// must come from the same sweep; the result is the whole sweep's, row for row and byte for
+    /// byte as an unsharded run writes it.
+    pub fn merge(parts: &[PathBuf]) -> Result<SweepResult> {
+        if parts.is_empty() {
+            return Err(Error::scenario(
+                "sweep merge",
+                "give the parts' CSV files, e.g. kinetostat sweep merge part-*.csv --out results.csv",
+            ));
+        }
+        let mut whole: Option<(Out, PathBuf)> = None;
+        let mut owner: Vec<Option<usize>> = Vec::new();
+        let mut rows = Vec::new();
+        let mut shards = Vec::new();
+        for (p, part) in parts.iter().enumerate() {
+            let json = if part.extension().is_some_and(|e| e == "json") {
+                part.clone()
+            } else {
+                part.with_extension("json")
+            };
+            let text = std::fs::read_to_string(&json).map_err(|e| {
+                Error::scenario(
+                    part.display().to_string(),
+                    format!(
+                        "cannot read {} (merge reads the JSON that sweep writes beside each CSV): {e}",
+                        json.display()
+                    ),
+                )
+            })?;
+            let out: Out = serde_json::from_str(&text).map_err(|e| {
+                Error::scenario(
+                    json.display().to_string(),
+                    format!("is not the JSON of a sweep: {e}"),
+                )
+            })?;
+            if let Some((w, first)) = &whole {
+                if w.parameters != out.parameters
+                    || w.joints != out.joints
+                    || w.grid_size != out.grid_size
+                {
+                    return Err(Error::scenario(
+                        part.display().to_string(),
+                        format!(
+                            "is not a part of the same sweep as {}: its parameters {:?}, joints {} and grid of {} points differ from {:?}, {} and {}",
+                            first.display(),
+                            out.parameters,
+                            out.joints.len(),
+                            out.grid_size,
+                            w.parameters,
+                            w.joints.len(),
+                            w.grid_size
+                        ),
+                    ));
+                }
+            } else {
+                owner = vec![None; out.grid_size];
+            }
+            if let Some(s) = out.shard {
+                shards.push(format!("{}/{}", s.k, s.n));
+            }
+            for row in &out.rows {
+                let i = row.index;
+                match owner.get(i) {
+                    None => {
+                        return Err(Error::scenario(
+                            part.display().to_string(),
+                            format!(
+                                "holds grid point {i}, but the grid has {} points",
+                                owner.len()
+                            ),
+                        ));
+                    }
+                    Some(Some(q)) => {
+                        return Err(Error::scenario(
+                            part.display().to_string(),
+                            format!(
+                                "holds grid point {i}, which {} holds too: a part was given twice, or two parts ran the same shard",
+                                parts[*q].display()
+                            ),
+                        ));
+                    }
+                    Some(None) => owner[i] = Some(p),
+                }
+            }
+            rows.extend(out.rows.iter().cloned());
+            if whole.is_none() {
+                whole = Some((out, part.clone()));
+            }
+        }
+        let (w, _) = whole.expect("at least one part");
+        let missing: Vec<usize> = (0..owner.len()).filter(|&i| owner[i].is_none()).collect();
+        if !missing.is_empty() {
+            let shown: Vec<String> = missing.iter().take(10).map(|i| i.to_string()).collect();
+            return Err(Error::scenario(
+                "sweep merge",
+                format!(
+                    "{} of the {} grid points are in no part ({}{}): a part is missing (the parts given ran shards {})",
+                    missing.len(),
+                    owner.len(),
+                    shown.join(", "),
+                    if missing.len() > shown.len() {
+                        ", …"
+                    } else {
+                        ""
+                    },
+                    if shards.is_empty() {
+                        "none".to_string()
+                    } else {
+                        shards.join(", ")
+                    }
+                ),
+            ));
+        }
+        rows.sort_by_key(|r| r.index);
+        Ok(SweepResult {
+            parameters: w.parameters,
+            joints: w.joints,
+            rows,
+            threads: 0,
+            elapsed_s: 0.0,
+            grid_size: w.grid_size,
+            shard: None,
+        })
+    }
+
     /// Each joint's kind ("revolute", "fixed", ...), from the first finished run.
-    fn joint_kinds(&self) -> Vec<&'static str> {
+    fn joint_kinds(&self) -> Vec<&str> {
         self.rows
             .iter()
             .find_map(|r| r.sizing.as_ref())
-            .map(|sz| sz.joints.iter().map(|j| j.kind).collect())
+            .map(|sz| sz.joints.iter().map(|j| j.kind.as_ref()).collect())
             .unwrap_or_default()
     }
 
@@ -962,18 +1159,13 @@ impl SweepResult {
 
     /// Writes the rows (and the worst cases) as JSON.
     pub fn write_json(&self, path: &Path) -> Result<()> {
-        #[derive(Serialize)]
-        struct Out<'a> {
-            parameters: &'a [String],
-            joints: &'a [String],
-            worst: Vec<Worst>,
-            rows: &'a [Row],
-        }
         let text = serde_json::to_string_pretty(&Out {
-            parameters: &self.parameters,
-            joints: &self.joints,
+            parameters: self.parameters.clone(),
+            joints: self.joints.clone(),
+            grid_size: self.grid_size,
+            shard: self.shard,
             worst: self.worst(),
-            rows: &self.rows,
+            rows: self.rows.clone(),
         })
         .map_err(|e| out_err(path, e))?;
         std::fs::write(path, text).map_err(|e| out_err(path, e))

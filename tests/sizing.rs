@@ -604,8 +604,14 @@ fn sizing_vs_closed_form(h: f64) -> Vec<(String, IntegralCheck)> {
     let names: Vec<&str> = s.joints.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(names, ["weld", "joint_a", "joint_b", "joint_d"]);
     let (a, b) = (joint(s, "joint_a"), joint(s, "joint_b"));
-    assert_eq!((a.kind, a.effort_unit), ("revolute", "N*m"));
-    assert_eq!((b.kind, b.effort_unit), ("prismatic", "N"));
+    assert_eq!(
+        (a.kind.as_ref(), a.effort_unit.as_ref()),
+        ("revolute", "N*m")
+    );
+    assert_eq!(
+        (b.kind.as_ref(), b.effort_unit.as_ref()),
+        ("prismatic", "N")
+    );
 
     // Peaks. |M12| grows monotonically over [0, 0.5] (each term of dM12/dt is ≤ 0 there, and
     // M12 < 0), |F23| = |Fx − 48 m3 t| is largest at the end, φ̇2 and |Ṡ3| grow: every peak is at
@@ -1407,8 +1413,8 @@ fn the_json_report_carries_the_sizing() {
     // Against the library's report of the same run (same numbers, up to JSON's round trip).
     let lib = seed_run(seed::DT, seed::DURATION);
     for (js, j) in joints.iter().zip(&lib.sizing.joints) {
-        assert_eq!(js["type"], j.kind);
-        assert_eq!(js["effort_unit"], j.effort_unit);
+        assert_eq!(js["type"], j.kind.as_ref());
+        assert_eq!(js["effort_unit"], j.effort_unit.as_ref());
         for (what, v, want) in [
             (
                 "peak_effort",

@@ -1503,3 +1503,140 @@ fn cli_results_files_are_not_clobbered() {
         "the writability check must not leave an empty JSON behind"
     );
 }
+
+/// Sharded sweeps for batch schedulers: N shard processes and `sweep merge` give the unsharded
+/// sweep's CSV and JSON byte for byte, for N = 1, 3 and 7 and 13 (a grid of 12 points: with 7
+/// some shards have one point, with 13 one has none); a missing or a repeated part is an error
+/// that says which.
+#[test]
+fn shards_and_merge_give_the_unsharded_sweep() {
+    let dir = TempDir::new("shards");
+    std::fs::write(
+        dir.path().join("base.toml"),
+        format!(
+            "robot = '{}'\ndt = 1e-3\nduration = 0.5\n[joints.joint_a]\nmotion = \"-0.4*cos(PI*t/2)^2\"\n\
+             [joints.joint_b]\nmotion = \"1.2 - 8*t^3\"\n[[loads]]\nlink = \"gripper_d\"\nforce = [2.0, -3.0, 4.0]\n\
+             [log]\nenabled = false\n",
+            repo("robots/three_member.urdf").display()
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("grid.toml"),
+        "scenario = \"base.toml\"\n[[vary]]\nparameter = \"payload\"\nlink = \"member3\"\npoint = [-0.35, 0.0, 0.0]\nvalues = [0.0, 0.25, 0.5, 1.0]\n\
+         [[vary]]\nparameter = \"time_scale\"\nvalues = [0.8, 1.0, 1.25]\n",
+    )
+    .unwrap();
+    let ok = |args: &[&str]| {
+        let o = kinetostat(dir.path(), args);
+        assert!(o.status.success(), "{args:?}: {}", text(&o.stderr));
+        o
+    };
+    ok(&["sweep", "grid.toml", "--out", "whole.csv", "-q"]);
+    let whole_csv = std::fs::read(dir.path().join("whole.csv")).unwrap();
+    let whole_json = std::fs::read(dir.path().join("whole.json")).unwrap();
+    assert_eq!(text(&whole_csv).lines().count(), 13, "a header and 12 rows");
+    for n in [1usize, 3, 7, 13] {
+        let mut parts = Vec::new();
+        let mut sizes = Vec::new();
+        for k in 1..=n {
+            let part = format!("n{n}-part{k}.csv");
+            let o = ok(&[
+                "sweep",
+                "grid.toml",
+                "--shard",
+                &format!("{k}/{n}"),
+                "--out",
+                &part,
+                "-q",
+            ]);
+            assert!(text(&o.stderr).contains(&format!("shard {k}/{n} of a grid of 12")));
+            sizes.push(
+                text(&std::fs::read(dir.path().join(&part)).unwrap())
+                    .lines()
+                    .count()
+                    - 1,
+            );
+            parts.push(part);
+        }
+        // Balanced: the slices' sizes differ by at most one and add up to the grid.
+        assert_eq!(sizes.iter().sum::<usize>(), 12, "N = {n}: {sizes:?}");
+        assert!(
+            sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1,
+            "N = {n}: {sizes:?}"
+        );
+        let merged = format!("n{n}-merged.csv");
+        let mut args = vec!["sweep", "merge"];
+        args.extend(parts.iter().rev().map(String::as_str));
+        args.extend(["--out", merged.as_str()]);
+        ok(&args);
+        assert!(
+            std::fs::read(dir.path().join(&merged)).unwrap() == whole_csv,
+            "N = {n}: the merged CSV differs from the unsharded one"
+        );
+        assert!(
+            std::fs::read(dir.path().join(merged.replace(".csv", ".json"))).unwrap() == whole_json,
+            "N = {n}: the merged JSON differs from the unsharded one"
+        );
+    }
+    // A part missing: the points no part holds are named.
+    let o = kinetostat(
+        dir.path(),
+        &[
+            "sweep",
+            "merge",
+            "n3-part1.csv",
+            "n3-part3.csv",
+            "--out",
+            "bad.csv",
+        ],
+    );
+    let err = text(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains("4 of the 12 grid points are in no part (1, 4, 7, 10)")
+            && err.contains("a part is missing"),
+        "{err}"
+    );
+    // A part twice.
+    let o = kinetostat(
+        dir.path(),
+        &[
+            "sweep",
+            "merge",
+            "n3-part1.csv",
+            "n3-part2.csv",
+            "n3-part2.csv",
+            "n3-part3.csv",
+            "--out",
+            "bad.csv",
+        ],
+    );
+    let err = text(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("which n3-part2.csv holds too"),
+        "{err}"
+    );
+    // Parts of two different sweeps.
+    let o = kinetostat(
+        dir.path(),
+        &[
+            "sweep",
+            "merge",
+            "n3-part1.csv",
+            "whole.csv",
+            "--out",
+            "bad.csv",
+        ],
+    );
+    assert!(!o.status.success(), "{}", text(&o.stderr));
+    // A bad shard.
+    for bad in ["0/3", "4/3", "3", "a/b"] {
+        let o = kinetostat(dir.path(), &["sweep", "grid.toml", "--shard", bad]);
+        let err = text(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains("--shard"),
+            "{bad}: {err}"
+        );
+    }
+}
