@@ -564,7 +564,8 @@ impl Dynamics {
 pub struct ForwardReference {
     dy: Dynamics,
     coords: Vec<Coord>,
-    dt: f64,
+    /// The run's instants, as the simulation has them.
+    grid: crate::scenario::TimeGrid,
     h: f64,
     k: usize,
     started: bool,
@@ -847,7 +848,7 @@ impl ForwardReference {
         Ok(Some(ForwardReference {
             dy,
             coords,
-            dt: scenario.dt,
+            grid: crate::scenario::TimeGrid::new(scenario.dt),
             h: scenario.dt / k as f64,
             k,
             started: false,
@@ -928,10 +929,10 @@ impl ForwardReference {
         }
         let step = self.state.step + 1;
         self.dy.step = step;
-        let t0 = (step - 1) as f64 * self.dt;
+        let t0 = self.grid.at(step - 1);
         for s in 0..self.k {
             let t_end = if s + 1 == self.k {
-                step as f64 * self.dt
+                self.grid.at(step)
             } else {
                 t0 + (s + 1) as f64 * self.h
             };

@@ -265,34 +265,52 @@ fn run(cli: Cli) -> Result<(), Error> {
             verbose,
         } => {
             // The model and scenario: a scenario file, the built-in one, or a URDF held still.
-            let (model, mut scenario, file_times, file_log, mut packages) =
-                match (&robot, &scenario_path) {
-                    (Some(path), _) => {
-                        let options = LoadOptions {
-                            inertia: load.policy().unwrap_or_default(),
-                        };
-                        let model = Model::from_urdf_file_with(path, &options)?;
-                        let scenario = hold_still_scenario(&model, 1e-3, 0.01);
-                        (model, scenario, Vec::new(), LogSpec::default(), Vec::new())
-                    }
-                    (None, Some(path)) => {
-                        let f = ScenarioFile::read_with(path, load.policy())?;
-                        (f.model, f.scenario, f.report_times, f.log, f.package_paths)
-                    }
-                    (None, None) => {
-                        let f = seed::scenario_file()?;
-                        (f.model, f.scenario, f.report_times, f.log, f.package_paths)
-                    }
-                };
+            let (model, mut scenario, file_times, file_log, mut packages) = match (
+                &robot,
+                &scenario_path,
+            ) {
+                (Some(path), _) if path.extension().is_some_and(|e| e == "toml") => {
+                    return Err(Error::scenario(
+                        path.display().to_string(),
+                        format!(
+                            "is a scenario file, not a URDF: run it with kinetostat simulate --scenario {}",
+                            path.display()
+                        ),
+                    ));
+                }
+                (Some(path), _) => {
+                    let options = LoadOptions {
+                        inertia: load.policy().unwrap_or_default(),
+                    };
+                    let model = Model::from_urdf_file_with(path, &options)?;
+                    let scenario = hold_still_scenario(&model, 1e-3, 0.01);
+                    (model, scenario, Vec::new(), LogSpec::default(), Vec::new())
+                }
+                (None, Some(path)) => {
+                    let f = ScenarioFile::read_with(path, load.policy())?;
+                    (f.model, f.scenario, f.report_times, f.log, f.package_paths)
+                }
+                (None, None) => {
+                    let f = seed::scenario_file()?;
+                    (f.model, f.scenario, f.report_times, f.log, f.package_paths)
+                }
+            };
             load.print(&model);
             if let Some(dt) = dt {
                 scenario.dt = dt;
             }
             if let Some(d) = duration {
-                if d == 0.0 {
+                if d.is_nan() || d <= 0.0 {
                     return Err(Error::scenario(
                         "--duration",
-                        "must be a positive number of seconds, got 0 (a run of no steps has nothing to report or to average)",
+                        format!(
+                            "must be a positive number of seconds, got {d}{}",
+                            if d == 0.0 {
+                                " (a run of no steps has nothing to report or to average)"
+                            } else {
+                                ""
+                            }
+                        ),
                     ));
                 }
                 scenario.duration = d;
@@ -313,7 +331,13 @@ fn run(cli: Cli) -> Result<(), Error> {
             } else {
                 file_times
             };
-            for (asked, used) in kinetostat::run::off_grid(scenario.dt, &at) {
+            // (A time outside the run is an error of its own, below.)
+            let inside: Vec<f64> = at
+                .iter()
+                .copied()
+                .filter(|t| *t >= 0.0 && *t <= scenario.duration)
+                .collect();
+            for (asked, used) in kinetostat::run::off_grid(scenario.dt, &inside) {
                 eprintln!(
                     "kinetostat: note: report time {asked} s is between two steps of {} s; reported at t = {} s, the nearest step",
                     scenario.dt,
@@ -541,7 +565,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 );
             }
             eprintln!(
-                "kinetostat: {}{} runs ({} failed) in {:.2} s on {} threads; wrote {} and {}",
+                "kinetostat: {}{} runs ({} failed) in {:.2} s on {} thread{}; wrote {} and {}",
                 result
                     .shard
                     .map(|s| format!("shard {}/{} of a grid of {}: ", s.k, s.n, result.grid_size))
@@ -550,6 +574,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 result.failed(),
                 result.elapsed_s,
                 result.threads,
+                if result.threads == 1 { "" } else { "s" },
                 out.display(),
                 json.display()
             );

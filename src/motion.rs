@@ -579,13 +579,14 @@ impl TimeFunction {
         if !self.is_piecewise() {
             return None;
         }
-        let at = |k: usize| self.eval3(k as f64 * dt).ok();
+        let grid = crate::scenario::TimeGrid::new(dt);
+        let at = |k: usize| self.eval3(grid.at(k)).ok();
         let mut prev = at(0)?;
         for k in 0..n {
             let next = at(k + 1)?;
             let (q0, v0, a0) = prev;
             let (q1, v1, a1) = next;
-            let between = (k as f64 * dt, (k + 1) as f64 * dt);
+            let between = (grid.at(k), grid.at(k + 1));
             let dq = q1 - q0 - 0.5 * dt * (v0 + v1);
             let q_slack = dt * (v0.abs() + v1.abs())
                 + dt * dt * (a0.abs() + a1.abs())

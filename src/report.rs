@@ -317,6 +317,10 @@ impl RunReport {
             for r in &rows {
                 write_row(&mut s, r, &w, &right);
             }
+            let _ = writeln!(
+                s,
+                "  (rad, rad/s, rad/s² and N*m for revolute joints; m, m/s, m/s² and N for prismatic ones)"
+            );
             for j in tr.joints.iter().filter(|j| j.limit != 0.0) {
                 let unit = if j.kind == "prismatic" { "N" } else { "N*m" };
                 let _ = writeln!(

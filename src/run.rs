@@ -146,10 +146,11 @@ pub fn report_steps(scenario: &Scenario, at: &[f64], origin: &str) -> Result<Vec
 /// The report times among `at` that are not on the step grid `k·dt` beyond rounding (a
 /// billionth of a step), each with the time of the nearest step, at which it is reported.
 pub fn off_grid(dt: f64, at: &[f64]) -> Vec<(f64, f64)> {
+    let grid = crate::scenario::TimeGrid::new(dt);
     at.iter()
         .filter_map(|&t| {
             let k = (t / dt).round().max(0.0);
-            let used = k * dt;
+            let used = grid.at(k as usize);
             ((t / dt - k).abs() > 1e-9 * k.max(1.0)).then_some((t, used))
         })
         .collect()

@@ -57,7 +57,8 @@ enum Component {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 struct JointSpec {
-    motion: Option<String>,
+    /// An expression of t, or a number (a joint held at that position).
+    motion: Option<Component>,
     table: Option<String>,
     column: Option<String>,
     effort: Option<Component>,
@@ -291,10 +292,18 @@ impl ScenarioFile {
             RobotSource::Embedded(urdf, label) => Model::from_urdf_str_with(urdf, label, &options)?,
         };
         let ctx = |what: &str| format!("{name}: {what}");
-        if spec.duration == 0.0 {
+        if spec.duration.is_nan() || spec.duration <= 0.0 {
             return Err(Error::scenario(
                 ctx("duration"),
-                "must be a positive number of seconds, got 0 (a run of no steps has nothing to report or to average)",
+                format!(
+                    "must be a positive number of seconds, got {}{}",
+                    spec.duration,
+                    if spec.duration == 0.0 {
+                        " (a run of no steps has nothing to report or to average)"
+                    } else {
+                        ""
+                    }
+                ),
             ));
         }
         // Joints the file does not mention stay as `simulate ROBOT.urdf` holds them.
@@ -352,7 +361,10 @@ impl ScenarioFile {
                 ));
             }
             let drive = if let Some(m) = &js.motion {
-                Drive::Prescribed(TimeFunction::parse(m, &format!("{c} motion"))?)
+                Drive::Prescribed(match m {
+                    Component::Text(m) => TimeFunction::parse(m, &format!("{c} motion"))?,
+                    number => component(number, &format!("{c} motion"))?,
+                })
             } else if let Some(tpath) = &js.table {
                 let table = crate::table::TableLaw::from_csv_file(
                     &resolve(Path::new(tpath)),

@@ -191,6 +191,10 @@ pub struct Simulation {
     stop_force: Vec<f64>,
     /// Warnings known when the world is built.
     notes: Vec<String>,
+    /// The instants t_k (see [`crate::scenario::TimeGrid`]).
+    grid: crate::scenario::TimeGrid,
+    /// The last instant's index: the run's number of steps.
+    last: usize,
 }
 
 impl Simulation {
@@ -366,6 +370,8 @@ impl Simulation {
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
             notes: Vec::new(),
+            grid: crate::scenario::TimeGrid::new(scenario.dt),
+            last: scenario.num_steps(),
             scenario,
         };
         sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
@@ -547,8 +553,8 @@ impl Simulation {
     pub fn advance(&mut self) -> Result<&StepResult> {
         let dt = self.scenario.dt;
         let n = self.n;
-        let t = n as f64 * dt;
-        let t_next = (n + 1) as f64 * dt;
+        let t = self.grid.at(n);
+        let t_next = self.grid.at(n + 1);
         let nj = self.model.joints.len();
         self.qd.resize(nj, 0.0);
         self.qdd.resize(nj, 0.0);
@@ -578,10 +584,17 @@ impl Simulation {
                         self.qd[j] = qd;
                         self.qdd[j] = qdd;
                         self.laws[j] = Some([q, qd, qdd]);
-                        let q_next = law.value(t_next)?;
+                        // The last instant's step goes past the run: the law is not asked
+                        // beyond its end (it may not be defined there); rapier is carried on
+                        // along the law's Taylor polynomial, which no reported number uses.
+                        let q_next = if n < self.last {
+                            law.value(t_next)?
+                        } else {
+                            q + qd * dt + 0.5 * qdd * dt * dt
+                        };
+                        // Each instant's own position against the limits, t_0 to t_N.
                         let joint = &self.model.joints[j];
-                        if let (Some(beyond), Some(l)) = (limit_excess(joint, q_next), joint.limit)
-                        {
+                        if let (Some(beyond), Some(l)) = (limit_excess(joint, q), joint.limit) {
                             if self.scenario.limit_policy == LimitPolicy::Error {
                                 return Err(Error::scenario(
                                     format!("motion of joint \"{}\"", joint.name),
@@ -589,8 +602,8 @@ impl Simulation {
                                         "leaves its limits [{}, {}] {unit} at t = {} s (q = {} {unit})",
                                         short(l.lower),
                                         short(l.upper),
-                                        short(t_next),
-                                        short(q_next),
+                                        short(t),
+                                        short(q),
                                         unit = if joint.kind.is_rotational() {
                                             "rad"
                                         } else {
@@ -599,7 +612,7 @@ impl Simulation {
                                     ),
                                 ));
                             }
-                            record_excursion(&mut self.limit_excursions, nj, j, t_next, beyond);
+                            record_excursion(&mut self.limit_excursions, nj, j, t, beyond);
                         }
                         let step = q_next - self.curr.q[j];
                         v[k] = step / dt;

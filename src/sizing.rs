@@ -220,8 +220,13 @@ impl Sizing {
                         .into_iter()
                         .filter_map(|(what, c)| {
                             c.map(|c| {
+                                let unit = match (what, j.effort_unit.as_ref()) {
+                                    ("effort", u) => u.to_string(),
+                                    (_, "N") => "m/s".to_string(),
+                                    _ => "rad/s".to_string(),
+                                };
                                 format!(
-                                    "{what} {} {} ({}%)",
+                                    "{what} {} {} {unit} ({}%)",
                                     if c.pass { "PASS" } else { "FAIL" },
                                     c.limit,
                                     percent(c.margin)

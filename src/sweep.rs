@@ -266,8 +266,20 @@ fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
             if n == 1 {
                 vec![a]
             } else {
+                // Evenly spaced, each value the decimal it stands for (12 significant digits
+                // of the range's scale): 0 and the range's ends exactly, not 1.4e-17 or
+                // 0.20000000000000004.
+                let scale = a.abs().max(b.abs());
+                let digits = if scale > 0.0 {
+                    (12 - scale.log10().floor() as i64).clamp(0, 300) as usize
+                } else {
+                    0
+                };
                 (0..n)
-                    .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                    .map(|i| {
+                        let v = a + (b - a) * i as f64 / (n - 1) as f64;
+                        format!("{v:.digits$}").parse().unwrap_or(v)
+                    })
                     .collect()
             }
         }

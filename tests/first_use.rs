@@ -392,3 +392,122 @@ fn sweep_times_print_as_step_multiples() {
     assert!(times > 0);
     assert!(csv.contains(",1,") || csv.contains(",1\n"), "{csv}");
 }
+
+/// A law or a load that switches at a time on the step grid switches at that step whatever dt
+/// (450 × 3e-4 is 0.13499999999999998 in binary, but step 450 is at 0.135 s); and a prescribed
+/// motion is checked against its joint's limits over the run's own instants, 0 to T, no further.
+#[test]
+fn switches_land_on_their_step_and_limits_are_checked_over_the_run() {
+    let dir = TempDir::new("switch");
+    let urdf = repo("robots/three_member.urdf");
+    let write = |name: &str, body: &str| {
+        std::fs::write(
+            dir.0.join(name),
+            format!(
+                "robot = {:?}\n{body}\n[log]\nenabled = false\n",
+                urdf.display()
+            ),
+        )
+        .unwrap();
+    };
+    write(
+        "switch.toml",
+        "dt = 3e-4\nduration = 0.3\nreport_times = [0.135]\n[joints.joint_a]\nmotion = \"0.1*step(t - 0.135)\"",
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "switch.toml", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = &v["times"][0];
+    assert_eq!(t["t"], 0.135);
+    let a = t["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["name"] == "joint_a")
+        .unwrap();
+    assert_eq!(a["position"], 0.1, "{a}");
+    assert!(
+        text(&out.stderr).contains("between t = 0.1347 s and 0.135 s"),
+        "{}",
+        text(&out.stderr)
+    );
+    // joint_b's limits are [-2, 2] m: S3 = 2t reaches 2 m exactly at the end of a 1 s run.
+    write(
+        "edge.toml",
+        "dt = 1e-3\nduration = 1.0\nlimits = \"error\"\n[joints.joint_b]\nmotion = \"2*t\"",
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "edge.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // A law defined only on the run (sqrt of 0.5005 - t is NaN past 0.5005 s) runs.
+    write(
+        "domain.toml",
+        "dt = 1e-3\nduration = 0.5\n[joints.joint_a]\nmotion = \"0.1*sqrt(0.5005 - t)\"",
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "domain.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // Starting outside: 2.5 - 10 t is 0.5 m beyond 2 m at t = 0, and back inside from 0.05 s.
+    write(
+        "start.toml",
+        "dt = 1e-3\nduration = 0.5\n[joints.joint_b]\nmotion = \"2.5 - 10*t\"",
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "start.toml"]);
+    let err = text(&out.stderr);
+    assert!(
+        out.status.success()
+            && err.contains("leaves its limits [-2, 2] m from t = 0 s, by up to 0.5 m"),
+        "{err}"
+    );
+}
+
+/// Smaller things a newcomer meets: a scenario given as the robot, a number as a motion, a
+/// report time before the run, a negative duration.
+#[test]
+fn small_mistakes_get_plain_answers() {
+    let dir = TempDir::new("small");
+    let gripper = repo("robots/gripper.toml");
+    let out = kinetostat(&dir.0, &["simulate", gripper.to_str().unwrap(), "--no-log"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("is a scenario file, not a URDF")
+            && err.contains("--scenario"),
+        "{err}"
+    );
+    // A number as a motion holds the joint there.
+    std::fs::write(
+        dir.0.join("held.toml"),
+        format!(
+            "robot = {:?}\ndt = 1e-3\nduration = 0.01\n[joints.joint_a]\nmotion = 0.3\n[log]\nenabled = false\n",
+            repo("robots/three_member.urdf").display()
+        ),
+    )
+    .unwrap();
+    let out = kinetostat(&dir.0, &["simulate", "--scenario", "held.toml", "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = v["times"][0]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["name"] == "joint_a")
+        .unwrap()
+        .clone();
+    assert_eq!(
+        (a["position"].as_f64(), a["velocity"].as_f64()),
+        (Some(0.3), Some(0.0))
+    );
+    // A report time before the run is an error, with no note about the nearest step.
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--at", "-0.1"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("outside the run") && !err.contains("nearest step"),
+        "{err}"
+    );
+    let out = kinetostat(&dir.0, &["simulate", "--no-log", "--duration", "-1"]);
+    let err = text(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("--duration: must be a positive number of seconds, got -1"),
+        "{err}"
+    );
+}

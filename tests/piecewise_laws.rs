@@ -225,7 +225,10 @@ fn step_load_on_the_seed_arm() {
         assert_eq!(r.step, seen, "the steps come in order");
         seen += 1;
         let t = r.time;
-        assert_eq!(t, r.step as f64 * dt);
+        // The instants are the decimals k·dt as written: k/1000 correctly rounded (so step 250
+        // is at 0.25 exactly, and 9 × 1e-3 is 0.009, not 0.009000000000000001).
+        assert_eq!(dt, 1e-3);
+        assert_eq!(t, r.step as f64 / 1000.0);
         let e = exact(t);
         let (m12, f23) = (r.wrenches[ja].actuation, r.wrenches[jb].actuation);
         m_err = m_err.max((m12 - e.m12).abs());

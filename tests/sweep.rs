@@ -1092,6 +1092,16 @@ fn sweep_files_read_as_written() {
     let f = SweepFile::read(&p).unwrap();
     assert_eq!(f.out, None);
     assert_eq!(f.sweep.vary[0].values, [0.8, 1.0, 1.2]);
+    // A range's values are the decimals they stand for: 0 exactly, the ends exactly.
+    let p = sweep_file(
+        dir.path(),
+        "range2.toml",
+        "[[vary]]\nparameter = \"load_scale\"\nfrom = -0.2\nto = 0.2\nsteps = 5\n\
+         [[vary]]\nparameter = \"time_scale\"\nfrom = 0.8\nto = 1.2\nsteps = 5\n",
+    );
+    let g = SweepFile::read(&p).unwrap();
+    assert_eq!(g.sweep.vary[0].values, [-0.2, -0.1, 0.0, 0.1, 0.2]);
+    assert_eq!(g.sweep.vary[1].values, [0.8, 0.9, 1.0, 1.1, 1.2]);
     assert_eq!(f.sweep.vary[1].name, "F");
     assert_eq!(
         f.sweep.vary[1].parameter,
