@@ -386,6 +386,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 interrupt: Some(&interrupted),
                 skip_reference: false,
                 progress: Some(&progress),
+                observe: None,
             };
             let result = kinetostat::run::simulate_with(Arc::new(model), scenario, &options);
             bar.finish();

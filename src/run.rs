@@ -214,6 +214,12 @@ pub struct RunOptions<'a> {
     pub skip_reference: bool,
     /// Called with (steps done, total steps) about every thousand steps and at the end.
     pub progress: Option<&'a dyn Fn(usize, usize)>,
+    /// Called at every instant with its results, the reference's wrenches (where the run has a
+    /// reference) and, for runs with free joints, the reference's joint motion: for callers that
+    /// keep every step (the Python package's arrays).
+    #[allow(clippy::type_complexity)]
+    pub observe:
+        Option<&'a dyn Fn(&crate::sim::StepResult, Option<&[JointWrench]>, Option<&[JointState]>)>,
 }
 
 /// What a finished log holds.
@@ -340,6 +346,9 @@ pub fn simulate_with(
         } else {
             (None, None)
         };
+        if let Some(o) = options.observe {
+            o(r, refw, reference.motion().filter(|_| use_reference));
+        }
         if let Some(l) = log.as_mut() {
             let motion = reference.motion().filter(|_| use_reference);
             l.log(

@@ -161,8 +161,9 @@ pub fn hold_still_scenario(model: &Model, dt: f64, duration: f64) -> Scenario {
     s
 }
 
-/// Makes every `<mimic>` joint follow its leader's law.
-fn apply_mimics(model: &Model, s: &mut Scenario, src: &str) -> Result<()> {
+/// Makes every `<mimic>` joint follow its leader's law (or, behind a free leader, be a free
+/// joint held to it); `src` names the scenario in errors.
+pub fn apply_mimics(model: &Model, s: &mut Scenario, src: &str) -> Result<()> {
     for (j, joint) in model.joints.iter().enumerate() {
         let Some(m) = joint.mimic else { continue };
         let leader = &model.joints[m.leader];

@@ -790,6 +790,21 @@ impl Sweep {
 
     /// Runs every point of the grid, in parallel unless `options.jobs` is 1.
     pub fn run(&self, options: &SweepOptions) -> Result<SweepResult> {
+        let indices: Vec<usize> = (0..self.len())
+            .filter(|&i| options.shard.is_none_or(|s| s.holds(i)))
+            .collect();
+        self.run_indices(&indices, options)
+    }
+
+    /// Runs the grid points `indices` (each below [`Self::len`]), in parallel unless
+    /// `options.jobs` is 1; the rows come in the order of `indices`.
+    pub fn run_indices(&self, indices: &[usize], options: &SweepOptions) -> Result<SweepResult> {
+        if let Some(&i) = indices.iter().find(|&&i| i >= self.len()) {
+            return Err(Error::scenario(
+                &self.source,
+                format!("has no grid point {i}: its grid has {} points", self.len()),
+            ));
+        }
         if let Some(d) = &options.mcap_dir {
             std::fs::create_dir_all(d).map_err(|e| Error::Output {
                 path: d.clone(),
@@ -797,9 +812,6 @@ impl Sweep {
                 message: e.to_string(),
             })?;
         }
-        let indices: Vec<usize> = (0..self.len())
-            .filter(|&i| options.shard.is_none_or(|s| s.holds(i)))
-            .collect();
         let n = indices.len();
         let done = AtomicUsize::new(0);
         let start = std::time::Instant::now();
@@ -972,11 +984,8 @@ impl SweepResult {
                 "give the parts' CSV files, e.g. kinetostat sweep merge part-*.csv --out results.csv",
             ));
         }
-        let mut whole: Option<(Out, PathBuf)> = None;
-        let mut owner: Vec<Option<usize>> = Vec::new();
-        let mut rows = Vec::new();
-        let mut shards = Vec::new();
-        for (p, part) in parts.iter().enumerate() {
+        let mut texts = Vec::new();
+        for part in parts {
             let json = if part.extension().is_some_and(|e| e == "json") {
                 part.clone()
             } else {
@@ -991,11 +1000,39 @@ impl SweepResult {
                     ),
                 )
             })?;
-            let out: Out = serde_json::from_str(&text).map_err(|e| {
-                Error::scenario(
-                    json.display().to_string(),
-                    format!("is not the JSON of a sweep: {e}"),
+            texts.push((part.display().to_string(), json.display().to_string(), text));
+        }
+        SweepResult::merge_named(&texts)
+    }
+
+    /// As [`Self::merge`], from the parts' JSON texts (as [`Self::to_json`] gives them).
+    pub fn merge_json(parts: &[String]) -> Result<SweepResult> {
+        let named: Vec<(String, String, String)> = parts
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                (
+                    format!("part {}", k + 1),
+                    format!("part {}", k + 1),
+                    t.clone(),
                 )
+            })
+            .collect();
+        if named.is_empty() {
+            return Err(Error::scenario("merge", "there are no parts to merge"));
+        }
+        SweepResult::merge_named(&named)
+    }
+
+    /// Parts as (name for messages, JSON's name, JSON text).
+    fn merge_named(parts: &[(String, String, String)]) -> Result<SweepResult> {
+        let mut whole: Option<(Out, String)> = None;
+        let mut owner: Vec<Option<usize>> = Vec::new();
+        let mut rows = Vec::new();
+        let mut shards = Vec::new();
+        for (p, (part, json, text)) in parts.iter().enumerate() {
+            let out: Out = serde_json::from_str(text).map_err(|e| {
+                Error::scenario(json.clone(), format!("is not the JSON of a sweep: {e}"))
             })?;
             if let Some((w, first)) = &whole {
                 if w.parameters != out.parameters
@@ -1003,10 +1040,10 @@ impl SweepResult {
                     || w.grid_size != out.grid_size
                 {
                     return Err(Error::scenario(
-                        part.display().to_string(),
+                        part.clone(),
                         format!(
                             "is not a part of the same sweep as {}: its parameters {:?}, joints {} and grid of {} points differ from {:?}, {} and {}",
-                            first.display(),
+                            first,
                             out.parameters,
                             out.joints.len(),
                             out.grid_size,
@@ -1027,7 +1064,7 @@ impl SweepResult {
                 match owner.get(i) {
                     None => {
                         return Err(Error::scenario(
-                            part.display().to_string(),
+                            part.clone(),
                             format!(
                                 "holds grid point {i}, but the grid has {} points",
                                 owner.len()
@@ -1036,10 +1073,10 @@ impl SweepResult {
                     }
                     Some(Some(q)) => {
                         return Err(Error::scenario(
-                            part.display().to_string(),
+                            part.clone(),
                             format!(
                                 "holds grid point {i}, which {} holds too: a part was given twice, or two parts ran the same shard",
-                                parts[*q].display()
+                                parts[*q].0
                             ),
                         ));
                     }
@@ -1160,18 +1197,32 @@ impl SweepResult {
 
     /// Writes the rows as CSV.
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let mut w = csv::Writer::from_path(path).map_err(|e| out_err(path, e))?;
+        let text = self.to_csv()?;
+        std::fs::write(path, text).map_err(|e| out_err(path, e))
+    }
+
+    /// The rows as the CSV text [`Self::write_csv`] writes.
+    pub fn to_csv(&self) -> Result<String> {
+        let here = Path::new("the sweep results");
+        let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(self.header())
-            .map_err(|e| out_err(path, e))?;
+            .map_err(|e| out_err(here, e))?;
         for rec in self.records() {
-            w.write_record(rec).map_err(|e| out_err(path, e))?;
+            w.write_record(rec).map_err(|e| out_err(here, e))?;
         }
-        w.flush().map_err(|e| out_err(path, e))
+        let bytes = w.into_inner().map_err(|e| out_err(here, e))?;
+        String::from_utf8(bytes).map_err(|e| out_err(here, e))
     }
 
     /// Writes the rows (and the worst cases) as JSON.
     pub fn write_json(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string_pretty(&Out {
+        let text = self.to_json()?;
+        std::fs::write(path, text).map_err(|e| out_err(path, e))
+    }
+
+    /// The rows and the worst cases as the JSON text [`Self::write_json`] writes.
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string_pretty(&Out {
             parameters: self.parameters.clone(),
             joints: self.joints.clone(),
             grid_size: self.grid_size,
@@ -1179,8 +1230,7 @@ impl SweepResult {
             worst: self.worst(),
             rows: self.rows.clone(),
         })
-        .map_err(|e| out_err(path, e))?;
-        std::fs::write(path, text).map_err(|e| out_err(path, e))
+        .map_err(|e| out_err(Path::new("the sweep results"), e))
     }
 
     /// Per joint, the worst peak effort, velocity, power, bearing and stop loads over the finished
