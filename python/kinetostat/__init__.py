@@ -67,7 +67,14 @@ class Run:
     for runs with free joints also ``reference_q`` and ``reference_qd``.
     """
 
-    def __init__(self, model: Model, scenario: Scenario, arrays: Dict[str, Any]):
+    def __init__(
+        self,
+        model: Model,
+        scenario: Scenario,
+        arrays: Dict[str, Any],
+        at: Optional[List[float]] = None,
+    ):
+        self._at = at
         self.model = model
         self.scenario = scenario
         self.joints: List[str] = list(model.joints)
@@ -152,7 +159,7 @@ class Run:
         """Writes the run as an MCAP log for Foxglove (with its layout beside it). The run is
         deterministic, so this runs the same scenario again with the log on; the arrays of
         that run equal this one's."""
-        again = _native.run(self.scenario, log=os.fspath(path))
+        again = _native.run(self.scenario, log=os.fspath(path), at=self._at)
         return again["log"]
 
     def __repr__(self) -> str:
@@ -180,12 +187,9 @@ def simulate(
             f'simulate: the scenario is for robot "{scenario.model.name}", '
             f'not for "{model.name}"'
         )
-    arrays = _native.run(
-        scenario,
-        log=None if log is None else os.fspath(log),
-        at=None if at is None else [float(x) for x in at],
-    )
-    return Run(scenario.model, scenario, arrays)
+    times = None if at is None else [float(x) for x in at]
+    arrays = _native.run(scenario, log=None if log is None else os.fspath(log), at=times)
+    return Run(scenario.model, scenario, arrays, times)
 
 
 class SweepResult:

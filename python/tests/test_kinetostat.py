@@ -1,0 +1,219 @@
+"""The Python package against independent values: the seed paper's numbers, the command
+line's JSON report (the same library, another route), a scenario read from TOML, and bad
+input. Run with `pytest python/tests` after `pip install ./python`."""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import kinetostat as ks
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROBOTS = ROOT / "robots"
+SEED = str(ROBOTS / "three_member.toml")
+
+
+def cli():
+    """The command line built from the same checkout ($KINETOSTAT_CLI, else the newer of the
+    release and debug builds in target/)."""
+    if os.environ.get("KINETOSTAT_CLI"):
+        return os.environ["KINETOSTAT_CLI"]
+    built = [ROOT / "target" / p / "kinetostat" for p in ("release", "debug")]
+    built = [b for b in built if b.exists()]
+    if not built:
+        pytest.skip("no kinetostat binary built in target/")
+    return str(max(built, key=lambda b: b.stat().st_mtime))
+
+
+def seed_run():
+    sc = ks.Scenario.from_toml(SEED)
+    return sc, ks.simulate(sc.model, sc)
+
+
+def test_the_seed_numbers():
+    """M12 and F23 at t = 0.5 s, as the seed paper's Lagrange solution gives them (PHYSICS.md):
+    F23 = -11.104 N, M12 = -1.1453540 N*m."""
+    _, run = seed_run()
+    assert run.t[-1] == 0.5
+    a, b = run.joint("joint_a"), run.joint("joint_b")
+    assert abs(b.actuation[-1] - (-11.104)) < 1e-8
+    assert abs(a.actuation[-1] - (-1.1453540)) < 1e-7  # the paper's 7 digits
+    # Against the closed form at every instant, which the run carries as its reference.
+    assert run.reference == "closed_form"
+    err = np.abs(run.actuation_error).max(axis=0)
+    scale = np.abs(run.reference_actuation).max(axis=0)
+    assert np.all(err <= 1e-12 * np.maximum(scale, 1.0))
+
+
+def test_shapes_and_dtypes():
+    _, run = seed_run()
+    n, j = 5001, 4
+    assert run.t.shape == (n,)
+    for name in ("q", "qd", "qdd", "actuation", "reference_actuation", "actuation_error"):
+        arr = getattr(run, name)
+        assert arr.shape == (n, j), name
+        assert arr.dtype == np.float64, name
+    for name in ("wrench", "wrench_world", "reference_wrench", "wrench_error"):
+        arr = getattr(run, name)
+        assert arr.shape == (n, j, 6), name
+        assert arr.dtype == np.float64, name
+    assert run.joints == ["weld", "joint_a", "joint_b", "joint_d"]
+    v = run.joint("joint_b")
+    assert v.wrench.shape == (n, 6) and v.q.shape == (n,)
+    # t = k dt, as the decimals written.
+    assert np.array_equal(run.t, np.arange(n) / 10000.0)
+
+
+def test_arrays_equal_the_cli_json_bit_for_bit():
+    """At the report times, every number of the CLI's --json equals the arrays' (the JSON
+    writes -0.0 as 0.0, which == treats alike)."""
+    _, run = seed_run()
+    out = subprocess.run(
+        [cli(), "simulate", "--scenario", SEED, "--no-log", "--json", "--at", "0.25", "--at", "0.5"],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    report = json.loads(out.stdout)
+    assert len(report["times"]) == 2
+    for tr in report["times"]:
+        k = int(round(tr["t"] * 10000))
+        assert run.t[k] == tr["t"]
+        for j, joint in enumerate(tr["joints"]):
+            assert joint["name"] == run.joints[j]
+            assert run.q[k, j] == joint["position"]
+            assert run.qd[k, j] == joint["velocity"]
+            assert run.qdd[k, j] == joint["acceleration"]
+            assert run.actuation[k, j] == joint["actuation"]
+            assert list(run.wrench[k, j, :3]) == joint["force"]
+            assert list(run.wrench[k, j, 3:]) == joint["torque"]
+            assert list(run.wrench_world[k, j, :3]) == joint["force_world"]
+            assert list(run.wrench_world[k, j, 3:]) == joint["torque_world"]
+            ref = joint["analytic"]
+            assert run.reference_actuation[k, j] == ref["actuation"]
+            assert list(run.reference_wrench[k, j, :3]) == ref["force"]
+            assert list(run.reference_wrench[k, j, 3:]) == ref["torque"]
+    # The sizing report is the CLI's.
+    assert run.sizing == report["sizing"]
+
+
+def test_a_scenario_built_in_code_equals_the_toml():
+    sc, run = seed_run()
+    m = ks.Model.from_urdf(str(ROBOTS / "three_member.urdf"))
+    s = ks.Scenario(m, dt=1e-4, duration=0.5, gravity=(0.0, 0.0, -9.81))
+    s.prescribe("joint_a", "-0.4*cos(PI*t/2)^2")
+    s.prescribe("joint_b", "1.2 - 8*t^3")
+    s.load("gripper_d", point=(0.0, 0.0, 0.0), force=[2.0, -3.0, 4.0], axes="world")
+    mine = ks.simulate(m, s)
+    for name in ("t", "q", "qd", "qdd", "actuation", "wrench", "wrench_world", "reference_wrench"):
+        assert np.array_equal(getattr(mine, name), getattr(run, name)), name
+    assert s.drives == sc.drives
+
+
+def test_tabulated_laws_from_numpy():
+    """A law given as samples is a C² cubic spline through them: on samples of a cubic
+    polynomial the not-a-knot spline is the polynomial itself, so q, q', q'' are its own."""
+    m = ks.Model.from_urdf(str(ROBOTS / "three_member.urdf"))
+    s = ks.Scenario(m, dt=1e-3, duration=0.5)
+    t = np.linspace(0.0, 0.5, 26)
+    s.prescribe("joint_b", (t, 1.2 - 8 * t**3))
+    s.prescribe("joint_a", -0.1 * np.ones(1)[0])  # a number holds the joint
+    run = ks.simulate(m, s)
+    b = run.joint("joint_b")
+    tt = run.t
+    assert np.allclose(b.q, 1.2 - 8 * tt**3, rtol=0, atol=1e-12)
+    assert np.allclose(b.qd, -24 * tt**2, rtol=0, atol=1e-10)
+    assert np.allclose(b.qdd, -48 * tt, rtol=0, atol=1e-8)
+    assert np.all(run.joint("joint_a").q == -0.1)
+
+
+def test_model_attributes():
+    m = ks.Model.from_urdf(str(ROBOTS / "three_member.urdf"))
+    assert m.name == "three_member"
+    assert m.joints == ["weld", "joint_a", "joint_b", "joint_d"]
+    assert m.joint_types == ["fixed", "revolute", "prismatic", "fixed"]
+    # rho A l with rho = 7800 kg/m^3, A = 1 cm^2 (PHYSICS.md): 0.702, 0.390, 0.546 kg.
+    assert m.masses["member1"] == pytest.approx(0.702, abs=1e-12)
+    assert m.masses["member2"] == pytest.approx(0.390, abs=1e-12)
+    assert m.masses["member3"] == pytest.approx(0.546, abs=1e-12)
+    assert m.limits["joint_b"] == {"lower": -2.0, "upper": 2.0, "effort": 50.0, "velocity": 10.0}
+    assert m.limits["weld"] is None
+
+
+def cli_error(args):
+    out = subprocess.run([cli(), *args], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode != 0
+    line = out.stderr.strip().splitlines()[-1]
+    assert line.startswith("kinetostat: error: ")
+    return line[len("kinetostat: error: "):]
+
+
+def test_bad_input_raises_with_the_cli_messages(tmp_path):
+    missing = str(tmp_path / "nowhere.toml")
+    with pytest.raises(ks.KinetostatError) as e:
+        ks.Scenario.from_toml(missing)
+    assert str(e.value) == cli_error(["simulate", "--scenario", missing, "--no-log"])
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        f'robot = "{ROBOTS / "three_member.urdf"}"\ndt = 1e-3\nduration = 0.1\n'
+        '[joints.joint_a]\nmotion = "sinn(t)"\n'
+    )
+    with pytest.raises(ks.KinetostatError) as e:
+        ks.Scenario.from_toml(str(bad))
+    assert "is not a known function" in str(e.value)
+    assert str(e.value) == cli_error(["simulate", "--scenario", str(bad), "--no-log"])
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text(
+        f'robot = "{ROBOTS / "three_member.urdf"}"\ndt = 1e-3\nduration = 0.1\n'
+        '[joints.elbow]\nmotion = "t"\n'
+    )
+    with pytest.raises(ks.KinetostatError) as e:
+        ks.Scenario.from_toml(str(unknown))
+    assert str(e.value) == cli_error(["simulate", "--scenario", str(unknown), "--no-log"])
+    assert 'unknown joint "elbow"' in str(e.value)
+    m = ks.Model.from_urdf(str(ROBOTS / "three_member.urdf"))
+    s = ks.Scenario(m)
+    with pytest.raises(ks.KinetostatError, match='unknown joint "elbow"'):
+        s.prescribe("elbow", "t")
+    with pytest.raises(ks.KinetostatError, match="min needs two arguments"):
+        s.prescribe("joint_a", "min(t)")
+    with pytest.raises(ks.KinetostatError, match="is a fixed joint"):
+        s.prescribe("weld", "t")
+    with pytest.raises(ks.KinetostatError, match="not finite"):
+        s.effort("joint_a", float("nan"))
+    with pytest.raises(ks.KinetostatError):
+        ks.Model.from_urdf(str(tmp_path / "none.urdf"))
+    s.dt = -1.0
+    with pytest.raises(ks.KinetostatError, match="the time step must be a positive number"):
+        ks.simulate(m, s)
+    with pytest.raises(ks.KinetostatError, match="has no such joint"):
+        seed_run()[1].joint("elbow")
+
+
+def test_write_mcap(tmp_path):
+    sc = ks.Scenario.from_toml(SEED)
+    sc.duration = 0.01
+    run = ks.simulate(None, sc, at=[0.01])
+    path = run.write_mcap(tmp_path / "seed.mcap")
+    assert os.path.getsize(path) > 1000
+    with open(path, "rb") as f:
+        assert f.read(8) == b"\x89MCAP0\r\n"
+
+
+def test_local_sweep_equals_the_cli(tmp_path):
+    out = tmp_path / "cli.csv"
+    subprocess.run(
+        [cli(), "sweep", str(ROBOTS / "three_member_sweep.toml"), "--out", str(out), "-q"],
+        check=True,
+        capture_output=True,
+        cwd=ROOT,
+    )
+    res = ks.sweep(ROBOTS / "three_member_sweep.toml")
+    assert res.csv == out.read_text()
+    assert res.json == (tmp_path / "cli.json").read_text()
+    assert len(res) == 12
