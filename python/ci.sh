@@ -8,7 +8,7 @@ VENV=${KINETOSTAT_VENV:-target/python-venv}
 start=$(date +%s)
 python3 -m venv --clear "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet numpy pytest "ray>=2.9"
+"$VENV/bin/python" -m pip install --quiet numpy pandas pytest "ray>=2.9"
 echo "python/ci.sh: environment ready in $(( $(date +%s) - start )) s"
 build=$(date +%s)
 "$VENV/bin/python" -m pip install --quiet ./python

@@ -217,3 +217,31 @@ def test_local_sweep_equals_the_cli(tmp_path):
     assert res.csv == out.read_text()
     assert res.json == (tmp_path / "cli.json").read_text()
     assert len(res) == 12
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    _, run = seed_run()
+    df = run.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert len(df) == 5001
+    assert np.array_equal(df["t"].to_numpy(), run.t)
+    assert np.array_equal(df["joint_a.actuation"].to_numpy(), run.joint("joint_a").actuation)
+    assert np.array_equal(df["joint_b.fx"].to_numpy(), run.wrench[:, 2, 0])
+    assert np.array_equal(
+        df["joint_b.reference_actuation"].to_numpy(), run.reference_actuation[:, 2]
+    )
+
+
+def test_free_joints_carry_the_reference_motion():
+    """A run with a free joint (the cart-pendulum, dt = 1e-4) has the forward-dynamics
+    reference and its motion; the swing's first-order integration error against the closed
+    form is 4.9e-9 rad at this step (README, tests/hybrid.rs), and the RK4 reference is far
+    closer to the closed form than that, so the two stay within 1e-8 rad."""
+    sc = ks.Scenario.from_toml(str(ROBOTS / "cart_pendulum.toml"))
+    run = ks.simulate(None, sc)
+    assert run.reference == "forward_dynamics"
+    assert run.reference_q.shape == run.q.shape
+    pivot = run.joints.index("pivot")
+    assert sc.drives[pivot] == "effort"
+    assert np.abs(run.q[:, pivot] - run.reference_q[:, pivot]).max() < 1e-8
