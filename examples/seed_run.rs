@@ -1,5 +1,5 @@
 //! The seed run through the Rust library, every instant's numbers kept as the Python package
-//! keeps them (the reference for `python/bench.py`'s per-call comparison): prints the median
+//! keeps them (the reference for `python/bench/speed.py`'s per-call comparison): prints the median
 //! wall time of one run, in seconds, over the number of repeats given (default 20).
 
 use kinetostat::run::{RunOptions, simulate_with};

@@ -1,5 +1,5 @@
 """Speed of the Python package beside the Rust library and the local sweep, measured in one
-sitting (not a test): `python python/bench.py` after `pip install ./python` (with ray for the
+sitting (not a test): `python python/bench/speed.py` after `pip install ./python` (with ray for the
 sweep part) and `cargo build --release --examples`.
 
 1. Per call: the seed run (5,001 instants) through Python (`ks.simulate`, arrays included)
@@ -20,7 +20,7 @@ import time
 
 import kinetostat as ks
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def per_call(repeats=15):
