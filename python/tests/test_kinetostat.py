@@ -41,7 +41,14 @@ def test_the_seed_numbers():
     assert run.t[-1] == 0.5
     a, b = run.joint("joint_a"), run.joint("joint_b")
     assert abs(b.actuation[-1] - (-11.104)) < 1e-8
-    assert abs(a.actuation[-1] - (-1.1453540)) < 1e-7  # the paper's 7 digits
+    # M12 = -1.1453540 N*m as printed to 7 decimals: within its rounding, 5e-8; and to 1e-8
+    # against the Lagrange solution at t = 0.5 s, where phi2'' = 0 (PHYSICS.md):
+    # M12 = -(G2/2 + G3 - Fz) l2 sin(phi2) + Fy l2 cos(phi2), phi2 = -0.2 rad, l2 = 0.5 m,
+    # G = m g with m2 = 0.390 kg, m3 = 0.546 kg, g = 9.81; F = (2, -3, 4) N.
+    g, l2, phi = 9.81, 0.5, -0.2
+    m12 = -(0.390 * g / 2 + 0.546 * g - 4.0) * l2 * np.sin(phi) + (-3.0) * l2 * np.cos(phi)
+    assert abs(a.actuation[-1] - (-1.1453540)) <= 5e-8
+    assert abs(a.actuation[-1] - m12) < 1e-8
     # Against the closed form at every instant, which the run carries as its reference.
     assert run.reference == "closed_form"
     err = np.abs(run.actuation_error).max(axis=0)
