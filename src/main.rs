@@ -516,16 +516,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 )),
                 None => whole,
             });
-            let json = out.with_extension("json");
-            if json == out {
-                return Err(Error::scenario(
-                    "--out",
-                    format!(
-                        "{}: give the CSV file's name; the JSON is written beside it with the extension .json",
-                        out.display()
-                    ),
-                ));
-            }
+            let json = json_beside(&out)?;
             // Fail before the runs, not after, if the results cannot be written; an existing
             // file is opened without truncating it, a new one is removed again.
             for path in [&out, &json] {
@@ -554,17 +545,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let result = sweep.run(&options);
             bar.finish();
             let result = result?;
-            result.write_csv(&out)?;
-            result.write_json(&json)?;
-            print!("{}", result.summary_table());
-            if let Some(dir) = &plot {
-                let files = result.write_plots(dir)?;
-                eprintln!(
-                    "kinetostat: {} plot files written to {}",
-                    files.len(),
-                    dir.display()
-                );
-            }
+            write_sweep_results(&result, &out, &json, plot.as_deref())?;
             eprintln!(
                 "kinetostat: {}{} runs ({} failed) in {:.2} s on {} thread{}; wrote {} and {}",
                 result
@@ -597,6 +578,43 @@ fn run(cli: Cli) -> Result<(), Error> {
     }
 }
 
+/// The JSON file written beside a sweep's CSV `out` (same name, `.json`).
+fn json_beside(out: &Path) -> Result<PathBuf, Error> {
+    let json = out.with_extension("json");
+    if json == out {
+        return Err(Error::scenario(
+            "--out",
+            format!(
+                "{}: give the CSV file's name; the JSON is written beside it with the extension .json",
+                out.display()
+            ),
+        ));
+    }
+    Ok(json)
+}
+
+/// A sweep's results written and shown: the CSV, the JSON beside it, the summary on stdout and,
+/// with `plot`, the summary plots.
+fn write_sweep_results(
+    result: &kinetostat::sweep::SweepResult,
+    out: &Path,
+    json: &Path,
+    plot: Option<&Path>,
+) -> Result<(), Error> {
+    result.write_csv(out)?;
+    result.write_json(json)?;
+    print!("{}", result.summary_table());
+    if let Some(dir) = plot {
+        let files = result.write_plots(dir)?;
+        eprintln!(
+            "kinetostat: {} plot files written to {}",
+            files.len(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 /// `sweep merge PART.csv... --out FILE.csv`: the parts of a sharded sweep joined, written as
 /// the whole sweep writes its results (CSV, JSON beside it, the summary, the plots).
 fn merge_sweep(
@@ -619,16 +637,7 @@ fn merge_sweep(
             "give the merged results' file with --out FILE.csv",
         ));
     };
-    let json = out.with_extension("json");
-    if json == out {
-        return Err(Error::scenario(
-            "--out",
-            format!(
-                "{}: give the CSV file's name; the JSON is written beside it with the extension .json",
-                out.display()
-            ),
-        ));
-    }
+    let json = json_beside(&out)?;
     if parts
         .iter()
         .any(|p| *p == out || p.with_extension("json") == json)
@@ -642,17 +651,7 @@ fn merge_sweep(
         ));
     }
     let result = kinetostat::sweep::SweepResult::merge(parts)?;
-    result.write_csv(&out)?;
-    result.write_json(&json)?;
-    print!("{}", result.summary_table());
-    if let Some(dir) = &plot {
-        let files = result.write_plots(dir)?;
-        eprintln!(
-            "kinetostat: {} plot files written to {}",
-            files.len(),
-            dir.display()
-        );
-    }
+    write_sweep_results(&result, &out, &json, plot.as_deref())?;
     eprintln!(
         "kinetostat: merged {} parts: {} runs ({} failed); wrote {} and {}",
         parts.len(),

@@ -750,16 +750,7 @@ impl Sweep {
         };
         let options = RunOptions {
             skip_reference: !self.check_reference,
-            log: mcap_dir.map(|d| LogOptions {
-                path: d.join(format!("run_{index:04}.mcap")),
-                hz: None,
-                package_paths: Vec::new(),
-                meshes: true,
-                layout: false,
-                reaction_joint: None,
-                display_hz: None,
-                compression: Default::default(),
-            }),
+            log: mcap_dir.map(|d| LogOptions::new(d.join(format!("run_{index:04}.mcap")))),
             ..Default::default()
         };
         match simulate_with(Arc::new(model), scenario, &options) {

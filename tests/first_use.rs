@@ -1,43 +1,10 @@
 //! What a first-time user meets on the command line: defaults, report times, the time step's
 //! sign, `inspect` on a file that is not MCAP, and where a scenario file's paths point.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn kinetostat(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinetostat"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("run the kinetostat binary")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// A fresh, empty folder under the system's temporary folder.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let p =
-            std::env::temp_dir().join(format!("kinetostat-first-use-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+#[path = "common/cli.rs"]
+mod cli;
+use cli::{TempDir, kinetostat, repo, text};
+use std::process::Output;
 
 /// The report's times, from `--json`.
 fn report_times(out: &Output) -> Vec<f64> {
@@ -55,7 +22,7 @@ fn report_times(out: &Output) -> Vec<f64> {
 /// its end, shorter or longer than 0.5 s; `--at` still chooses.
 #[test]
 fn duration_on_the_default_run_reports_at_the_end() {
-    let dir = TempDir::new("duration");
+    let dir = TempDir::new("first-use-duration");
     for (d, want) in [("0.3", 0.3), ("1.0", 1.0)] {
         let out = kinetostat(&dir.0, &["simulate", "--no-log", "--json", "--duration", d]);
         assert!(
@@ -87,7 +54,7 @@ fn duration_on_the_default_run_reports_at_the_end() {
 /// A scenario file's report_times outside a shortened run are the file's, not --at's.
 #[test]
 fn report_times_outside_the_run_are_blamed_on_their_file() {
-    let dir = TempDir::new("blame");
+    let dir = TempDir::new("first-use-blame");
     let file = repo("robots/three_member.toml");
     let out = kinetostat(
         &dir.0,
@@ -120,7 +87,7 @@ fn report_times_outside_the_run_are_blamed_on_their_file() {
 /// notation, by the program's own check, not by the argument parser.
 #[test]
 fn zero_duration_and_negative_dt_are_refused_in_words() {
-    let dir = TempDir::new("refuse");
+    let dir = TempDir::new("first-use-refuse");
     let out = kinetostat(&dir.0, &["simulate", "--no-log", "--duration", "0"]);
     let err = text(&out.stderr);
     assert!(
@@ -148,7 +115,7 @@ fn zero_duration_and_negative_dt_are_refused_in_words() {
 /// A report time between two steps is reported at the nearest step, and the note says which.
 #[test]
 fn a_report_time_between_steps_is_reported_at_the_nearest_and_said() {
-    let dir = TempDir::new("grid");
+    let dir = TempDir::new("first-use-grid");
     let out = kinetostat(
         &dir.0,
         &["simulate", "--no-log", "--json", "--at", "0.25003"],
@@ -171,7 +138,7 @@ fn a_report_time_between_steps_is_reported_at_the_nearest_and_said() {
 /// `inspect` on a file that is not MCAP says it cannot read it and why.
 #[test]
 fn inspect_says_a_file_is_not_mcap() {
-    let dir = TempDir::new("inspect");
+    let dir = TempDir::new("first-use-inspect");
     let f = dir.0.join("notes.mcap");
     std::fs::write(&f, "hello\n").unwrap();
     let out = kinetostat(&dir.0, &["inspect", "notes.mcap"]);
@@ -187,7 +154,7 @@ fn inspect_says_a_file_is_not_mcap() {
 /// Every path in a scenario file is relative to the file: the robot and the log alike.
 #[test]
 fn a_scenario_files_paths_are_relative_to_it() {
-    let dir = TempDir::new("paths");
+    let dir = TempDir::new("first-use-paths");
     let sub = dir.0.join("case");
     std::fs::create_dir_all(&sub).unwrap();
     std::fs::copy(
@@ -229,7 +196,7 @@ fn a_scenario_files_paths_are_relative_to_it() {
 /// Meshes that cannot be drawn are one summary line; `--verbose` lists each.
 #[test]
 fn missing_meshes_are_one_line_unless_verbose() {
-    let dir = TempDir::new("meshes");
+    let dir = TempDir::new("first-use-meshes");
     let ur5 = repo("robots/ur5.toml");
     let run = |verbose: bool| {
         let mut args = vec![
@@ -275,7 +242,7 @@ fn missing_meshes_are_one_line_unless_verbose() {
 /// "reference (RNEA)", in the plots and in the JSON.
 #[test]
 fn the_reference_is_named_for_what_it_is() {
-    let dir = TempDir::new("reference");
+    let dir = TempDir::new("first-use-reference");
     let ur5 = repo("robots/ur5.toml");
     for (args, label, kind) in [
         (
@@ -319,7 +286,7 @@ fn the_reference_is_named_for_what_it_is() {
 /// `<limit effort>`; its velocity still does.
 #[test]
 fn passive_joints_get_no_effort_verdict() {
-    let dir = TempDir::new("passive");
+    let dir = TempDir::new("first-use-passive");
     let file = repo("robots/ur5_hybrid.toml");
     let out = kinetostat(
         &dir.0,
@@ -355,7 +322,7 @@ fn passive_joints_get_no_effort_verdict() {
 /// A sweep's times are step multiples and print as such, not with binary rounding's tails.
 #[test]
 fn sweep_times_print_as_step_multiples() {
-    let dir = TempDir::new("sweeptimes");
+    let dir = TempDir::new("first-use-sweeptimes");
     std::fs::write(
         dir.0.join("base.toml"),
         format!(
@@ -398,7 +365,7 @@ fn sweep_times_print_as_step_multiples() {
 /// motion is checked against its joint's limits over the run's own instants, 0 to T, no further.
 #[test]
 fn switches_land_on_their_step_and_limits_are_checked_over_the_run() {
-    let dir = TempDir::new("switch");
+    let dir = TempDir::new("first-use-switch");
     let urdf = repo("robots/three_member.urdf");
     let write = |name: &str, body: &str| {
         std::fs::write(
@@ -463,7 +430,7 @@ fn switches_land_on_their_step_and_limits_are_checked_over_the_run() {
 /// report time before the run, a negative duration.
 #[test]
 fn small_mistakes_get_plain_answers() {
-    let dir = TempDir::new("small");
+    let dir = TempDir::new("first-use-small");
     let gripper = repo("robots/gripper.toml");
     let out = kinetostat(&dir.0, &["simulate", gripper.to_str().unwrap(), "--no-log"]);
     let err = text(&out.stderr);

@@ -55,7 +55,10 @@ use kinetostat::sweep::{
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+#[path = "common/cli.rs"]
+mod cli;
+use cli::{TempDir, kinetostat, repo, text};
 
 // ---------------------------------------------------------------------------------------------
 // The seed arm's data, typed in from robots/three_member.urdf (checked against the loaded model
@@ -272,43 +275,6 @@ fn trapezoid_bound(len: f64, dt: f64, max_f2: f64) -> f64 {
 /// `len`: |√a − √b| = |a − b| / (√a + √b) ≤ |a − b| / √b, with a, b the two mean squares.
 fn rms_bound(e: f64, len: f64, rms_exact: f64) -> f64 {
     e / len / rms_exact
-}
-
-/// A scratch directory, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let p = std::env::temp_dir().join(format!("kinetostat-sweep-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).expect("create the scratch directory");
-        TempDir(p)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn kinetostat(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinetostat"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("run the kinetostat binary")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
 }
 
 /// A sweep file in `dir` on the seed scenario (robots/three_member.toml, dt = 1e-4, 0.5 s), with
@@ -772,7 +738,7 @@ fn time_scale_with_gravity_and_load_scales_only_the_inertial_part() {
 /// Test 3: a 3 × 2 × 2 grid (12 runs) serially, on two and three workers, and on one per core.
 #[test]
 fn parallel_and_serial_sweeps_give_identical_rows() {
-    let dir = TempDir::new("determinism");
+    let dir = TempDir::new("sweep-determinism");
     let pays = [0.0, 0.5, 1.0];
     let ks = [0.8, 1.25];
     let ss = [0.0, 1.0];
@@ -1082,7 +1048,7 @@ fn sweep_files_read_as_written() {
     let (_, sc) = s.instance(&[0.5, 1.25]).unwrap();
     assert!((sc.duration - 0.625).abs() < 1e-15 && sc.dt == 1e-4);
 
-    let dir = TempDir::new("read");
+    let dir = TempDir::new("sweep-read");
     let p = sweep_file(
         dir.path(),
         "range.toml",
@@ -1124,7 +1090,7 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 /// against the closed form on the dt = 1e-4 samples.
 #[test]
 fn cli_runs_the_worked_sweep() {
-    let dir = TempDir::new("cli");
+    let dir = TempDir::new("sweep-cli");
     std::fs::create_dir(dir.path().join("out")).unwrap();
     let file = repo("robots/three_member_sweep.toml");
     let file = file.to_str().unwrap();
@@ -1263,7 +1229,7 @@ fn cli_runs_the_worked_sweep() {
 /// or a run over a rating fails it.
 #[test]
 fn cli_check_limits_follows_the_rows() {
-    let dir = TempDir::new("limits");
+    let dir = TempDir::new("sweep-limits");
     let pay = |values: &str| {
         format!(
             "[[vary]]\nparameter = \"payload\"\nlink = \"member3\"\npoint = [-0.35, 0.0, 0.0]\nvalues = {values}\n"
@@ -1298,7 +1264,7 @@ fn cli_check_limits_follows_the_rows() {
 /// named, and without a panic. The bad entry is the second, after a valid one.
 #[test]
 fn cli_bad_sweep_files_name_the_file_and_the_entry() {
-    let dir = TempDir::new("bad");
+    let dir = TempDir::new("sweep-bad");
     let good = "[[vary]]\nparameter = \"payload\"\nlink = \"member3\"\nvalues = [0.0]\n";
     let cases: [(&str, &str, &[&str]); 10] = [
         (
@@ -1471,7 +1437,7 @@ fn from_parts_refuses_parameters_that_do_not_apply() {
 /// fails before running leaves earlier results alone.
 #[test]
 fn cli_results_files_are_not_clobbered() {
-    let dir = TempDir::new("clobber");
+    let dir = TempDir::new("sweep-clobber");
     let p = sweep_file(
         dir.path(),
         "small.toml",
@@ -1520,7 +1486,7 @@ fn cli_results_files_are_not_clobbered() {
 /// that says which.
 #[test]
 fn shards_and_merge_give_the_unsharded_sweep() {
-    let dir = TempDir::new("shards");
+    let dir = TempDir::new("sweep-shards");
     std::fs::write(
         dir.path().join("base.toml"),
         format!(
