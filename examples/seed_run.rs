@@ -12,7 +12,8 @@ fn main() -> Result<(), kinetostat::Error> {
     let repeats: usize = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())
-        .unwrap_or(20);
+        .unwrap_or(20)
+        .max(1);
     let mut times = Vec::new();
     for _ in 0..repeats {
         let start = std::time::Instant::now();

@@ -903,7 +903,14 @@ impl Compiled {
                                     a.powf(e)
                                 }
                             };
-                            let (f, d1, d2) = (p(b), b * p(b - 1.0), b * (b - 1.0) * p(b - 2.0));
+                            // (b = 0 and b = 1 by their own rule: b·aᵇ⁻¹ would be 0·∞ at a = 0.)
+                            let d1 = if b == 0.0 { 0.0 } else { b * p(b - 1.0) };
+                            let d2 = if b == 0.0 || b == 1.0 {
+                                0.0
+                            } else {
+                                b * (b - 1.0) * p(b - 2.0)
+                            };
+                            let f = p(b);
                             [f, d1 * a1, d2 * a1 * a1 + d1 * a2]
                         }
                         Instr::Pow => {
@@ -1153,6 +1160,10 @@ mod tests {
             [1.0, 0.0, 0.0],
             "smoothstep after",
         );
+        // Constant exponents 0 and 1 at a base of 0: u¹ = u, u⁰ = 1 (no 0·∞).
+        close(jet("abs(t)^1", 0.0), [0.0, 1.0, 0.0], "abs(t)^1 at 0");
+        close(jet("step(t - 0.5)*t^0", 0.0), [0.0, 0.0, 0.0], "t^0 at 0");
+        close(jet("(t - 1)^2", 1.0), [0.0, 0.0, 2.0], "(t - 1)^2 at 1");
         // atan2(y, x) of the unit circle at angle t: θ = t, θ' = 1, θ'' = 0.
         close(
             jet("atan2(sin(t), cos(t))", 0.7),

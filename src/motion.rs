@@ -228,7 +228,7 @@ impl TimeFunction {
         // What ours found wrong, in words: a name the reader does not know, or text that does
         // not parse.
         let worded = |message: String| {
-            if message.starts_with("names unknown") {
+            if message.starts_with("names unknown") || message.starts_with("is nested") {
                 message
             } else {
                 format!("does not parse: {message}")
@@ -244,8 +244,11 @@ impl TimeFunction {
                 }));
             }
         };
-        let own = match own {
-            Ok(c) => c,
+        let (own, too_deep) = match own {
+            Ok(c) => (Some(c), None),
+            // Too deep for our evaluator's fixed stack: exmex evaluates it, as before there was
+            // a compiler of our own (if exmex can differentiate it).
+            Err(message) if message.starts_with("is nested too deeply") => (None, Some(message)),
             // exmex reads what ours does not.
             Err(message) => return Err(err(worded(message))),
         };
@@ -298,10 +301,11 @@ impl TimeFunction {
                 // A smooth function exmex has no derivative for (cbrt, atan2): the jets have.
                 let d = match differentiate(&expr) {
                     Ok(d) => d,
-                    Err(_) if own.uses_variable() => {
+                    Err(_) if own.as_ref().is_some_and(|c| c.uses_variable()) => {
+                        let own = own.expect("checked just above");
                         return TimeFunction::from_program(text, context, own).map_err(err);
                     }
-                    Err(e) => return Err(err(e)),
+                    Err(e) => return Err(err(too_deep.unwrap_or(e))),
                 };
                 let (d1, d2) = *d;
                 let exprs = Box::new([expr, d1, d2]);
@@ -689,5 +693,24 @@ mod constant_tests {
                 assert!((a - b).abs() < 1e-14, "atan2 at {t}: {got:?} {want:?}");
             }
         }
+    }
+
+    /// A smooth law deeper than the compiled evaluator's stack (a degree-16 Horner polynomial)
+    /// is still accepted, evaluated by exmex, with its derivatives.
+    #[test]
+    fn deep_smooth_laws_fall_back_to_exmex() {
+        let mut text = String::from("1");
+        for _ in 0..16 {
+            text = format!("1+t*({text})");
+        }
+        let f = TimeFunction::parse(&text, "test").unwrap();
+        // p(t) = sum of t^k, k = 0..16; p'(t) = sum k t^(k-1); p''(t) = sum k(k-1) t^(k-2).
+        let t: f64 = 0.7;
+        let p: f64 = (0..=16).map(|k| t.powi(k)).sum();
+        let d1: f64 = (1..=16).map(|k| k as f64 * t.powi(k - 1)).sum();
+        let d2: f64 = (2..=16).map(|k| (k * (k - 1)) as f64 * t.powi(k - 2)).sum();
+        let (v, a, b) = f.eval3(t).unwrap();
+        assert!((v - p).abs() < 1e-12 * p && (a - d1).abs() < 1e-12 * d1);
+        assert!((b - d2).abs() < 1e-11 * d2, "{b} {d2}");
     }
 }

@@ -135,7 +135,8 @@ pub fn report_steps(scenario: &Scenario, at: &[f64], origin: &str) -> Result<Vec
                 ),
             ));
         }
-        steps.push((t / scenario.dt).round().max(0.0) as usize);
+        // (Half a step past the end rounds to the last step, not past it.)
+        steps.push(((t / scenario.dt).round().max(0.0) as usize).min(scenario.num_steps()));
     }
     if steps.is_empty() {
         steps.push(scenario.num_steps());

@@ -1025,6 +1025,36 @@ impl SweepResult {
             let out: Out = serde_json::from_str(text).map_err(|e| {
                 Error::scenario(json.clone(), format!("is not the JSON of a sweep: {e}"))
             })?;
+            // What a part says of itself is checked before it is used: the grid's size, and
+            // every row's shape against the part's header.
+            if out.grid_size == 0 || out.grid_size > MAX_RUNS {
+                return Err(Error::scenario(
+                    json.clone(),
+                    format!(
+                        "says its grid has {} points (a sweep has 1 to {MAX_RUNS})",
+                        out.grid_size
+                    ),
+                ));
+            }
+            for row in &out.rows {
+                let sizing_joints = row.sizing.as_ref().map(|s| {
+                    s.joints
+                        .iter()
+                        .map(|j| j.name.as_str())
+                        .eq(out.joints.iter().map(String::as_str))
+                });
+                if row.values.len() != out.parameters.len() || sizing_joints == Some(false) {
+                    return Err(Error::scenario(
+                        json.clone(),
+                        format!(
+                            "row of grid point {} does not fit the part's parameters ({}) and joints ({})",
+                            row.index,
+                            out.parameters.len(),
+                            out.joints.len()
+                        ),
+                    ));
+                }
+            }
             if let Some((w, first)) = &whole {
                 if w.parameters != out.parameters
                     || w.joints != out.joints

@@ -1606,6 +1606,31 @@ fn shards_and_merge_give_the_unsharded_sweep() {
         ],
     );
     assert!(!o.status.success(), "{}", text(&o.stderr));
+    // A part that lies about itself is refused, not trusted: a grid too large to hold, a row
+    // whose shape does not fit the part's header.
+    let part: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("n3-part1.json")).unwrap()).unwrap();
+    let mut huge = part.clone();
+    huge["grid_size"] = serde_json::json!(u64::MAX);
+    let e = kinetostat::sweep::SweepResult::merge_json(&[huge.to_string()])
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("says its grid has 18446744073709551615 points"),
+        "{e}"
+    );
+    let mut short = part.clone();
+    short["rows"][0]["sizing"]["joints"]
+        .as_array_mut()
+        .unwrap()
+        .pop();
+    let e = kinetostat::sweep::SweepResult::merge_json(&[short.to_string()])
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("does not fit the part's parameters"), "{e}");
+    let mut values = part;
+    values["rows"][1]["values"] = serde_json::json!([1.0]);
+    assert!(kinetostat::sweep::SweepResult::merge_json(&[values.to_string()]).is_err());
     // A bad shard.
     for bad in ["0/3", "4/3", "3", "a/b"] {
         let o = kinetostat(dir.path(), &["sweep", "grid.toml", "--shard", bad]);

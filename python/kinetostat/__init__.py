@@ -243,6 +243,10 @@ def sweep(
         return SweepResult(json_text, csv_text)
     if engine != "ray":
         raise KinetostatError(f'sweep: engine "{engine}" is not one of "local", "ray"')
+    if chunk is not None and (not isinstance(chunk, int) or chunk < 1):
+        raise KinetostatError(
+            f"sweep: chunk = {chunk!r} must be a whole number of grid points, at least 1"
+        )
     import ray  # the optional dependency
 
     if not ray.is_initialized():

@@ -281,15 +281,14 @@ impl Scenario {
         } else if let Ok((t, q)) =
             law.extract::<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>()
         {
-            let table = kinetostat::table::TableLaw::from_samples(
-                t.as_slice()?,
-                q.as_slice()?,
-                &format!("{ctx} samples"),
-            )
-            .map_err(err)?;
+            // (Copied, so strided arrays are taken as well as contiguous ones.)
+            let (t, q) = (t.as_array().to_vec(), q.as_array().to_vec());
+            let table =
+                kinetostat::table::TableLaw::from_samples(&t, &q, &format!("{ctx} samples"))
+                    .map_err(err)?;
             TimeFunction::from_table(table)
-        } else if let Ok(x) = law.extract::<f64>() {
-            TimeFunction::constant(x)
+        } else if law.extract::<f64>().is_ok() {
+            component(law, &ctx)?
         } else {
             return Err(bad(
                 &ctx,
@@ -410,7 +409,6 @@ impl Scenario {
 }
 
 /// Every instant's numbers, gathered in Rust while the run steps.
-#[derive(Default)]
 struct Gathered {
     t: Vec<f64>,
     q: Vec<f64>,
@@ -435,6 +433,23 @@ fn six(w: &JointWrench, world: bool) -> [f64; 6] {
 }
 
 impl Gathered {
+    fn with_capacity(instants: usize, joints: usize) -> Gathered {
+        let per = instants * joints;
+        Gathered {
+            t: Vec::with_capacity(instants),
+            q: Vec::with_capacity(per),
+            qd: Vec::with_capacity(per),
+            qdd: Vec::with_capacity(per),
+            actuation: Vec::with_capacity(per),
+            wrench: Vec::with_capacity(6 * per),
+            wrench_world: Vec::with_capacity(6 * per),
+            ref_actuation: Vec::with_capacity(per),
+            ref_wrench: Vec::with_capacity(6 * per),
+            ref_q: Vec::new(),
+            ref_qd: Vec::new(),
+        }
+    }
+
     fn record(
         &mut self,
         r: &StepResult,
@@ -483,8 +498,10 @@ fn run<'py>(
     let at = at.unwrap_or_else(|| scenario.report_times.clone());
     let nj = model.joints.len();
     let package_paths = scenario.package_paths.clone();
+    // Room for every instant up front: no reallocation while the run steps.
+    let instants = s.num_steps() + 1;
     let (report, gathered) = py.allow_threads(move || {
-        let gathered = RefCell::new(Gathered::default());
+        let gathered = RefCell::new(Gathered::with_capacity(instants, nj));
         let observe = |r: &StepResult, refw: Option<&[JointWrench]>, m: Option<&[JointState]>| {
             gathered.borrow_mut().record(r, refw, m);
         };
@@ -519,7 +536,7 @@ fn run<'py>(
     d.set_item("actuation", arr(gathered.actuation).reshape(shape2)?)?;
     d.set_item("wrench", arr(gathered.wrench).reshape(shape3)?)?;
     d.set_item("wrench_world", arr(gathered.wrench_world).reshape(shape3)?)?;
-    if gathered.ref_actuation.len() == n * nj {
+    if nj > 0 && gathered.ref_actuation.len() == n * nj {
         d.set_item(
             "reference_actuation",
             arr(gathered.ref_actuation).reshape(shape2)?,
@@ -529,7 +546,7 @@ fn run<'py>(
             arr(gathered.ref_wrench).reshape(shape3)?,
         )?;
     }
-    if gathered.ref_q.len() == n * nj {
+    if nj > 0 && gathered.ref_q.len() == n * nj {
         d.set_item("reference_q", arr(gathered.ref_q).reshape(shape2)?)?;
         d.set_item("reference_qd", arr(gathered.ref_qd).reshape(shape2)?)?;
     }

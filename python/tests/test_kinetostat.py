@@ -128,7 +128,9 @@ def test_tabulated_laws_from_numpy():
     m = ks.Model.from_urdf(str(ROBOTS / "three_member.urdf"))
     s = ks.Scenario(m, dt=1e-3, duration=0.5)
     t = np.linspace(0.0, 0.5, 26)
-    s.prescribe("joint_b", (t, 1.2 - 8 * t**3))
+    q = np.stack([1.2 - 8 * t**3, np.zeros_like(t)], axis=1)[:, 0]  # a strided view
+    assert not q.flags["C_CONTIGUOUS"]
+    s.prescribe("joint_b", (t, q))
     s.prescribe("joint_a", -0.1 * np.ones(1)[0])  # a number holds the joint
     run = ks.simulate(m, s)
     b = run.joint("joint_b")
@@ -193,6 +195,10 @@ def test_bad_input_raises_with_the_cli_messages(tmp_path):
         s.prescribe("weld", "t")
     with pytest.raises(ks.KinetostatError, match="not finite"):
         s.effort("joint_a", float("nan"))
+    with pytest.raises(ks.KinetostatError, match=r'prescribe\("joint_a"\): inf is not finite'):
+        s.prescribe("joint_a", float("inf"))
+    with pytest.raises(ks.KinetostatError, match="chunk = 0 must be"):
+        ks.sweep(ROBOTS / "three_member_sweep.toml", engine="ray", chunk=0)
     with pytest.raises(ks.KinetostatError):
         ks.Model.from_urdf(str(tmp_path / "none.urdf"))
     s.dt = -1.0
