@@ -725,7 +725,13 @@ fn joined_negative_numbers(
     args: impl Iterator<Item = std::ffi::OsString>,
 ) -> Vec<std::ffi::OsString> {
     let mut out: Vec<std::ffi::OsString> = Vec::new();
-    for a in args {
+    let mut args = args.into_iter();
+    for a in args.by_ref() {
+        // After a bare `--` everything is a value as it stands.
+        if a == "--" {
+            out.push(a);
+            break;
+        }
         let negative = a
             .to_str()
             .is_some_and(|s| s.starts_with('-') && s.parse::<f64>().is_ok());
@@ -742,6 +748,7 @@ fn joined_negative_numbers(
         }
         out.push(a);
     }
+    out.extend(args);
     out
 }
 

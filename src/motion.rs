@@ -193,13 +193,20 @@ impl TimeFunction {
         // Deeply nested text would exhaust the parsers' stacks (theirs and ours recurse).
         let mut depth = 0usize;
         let mut deepest = 0usize;
+        // A run of unary minus signs nests as deeply as parentheses do.
+        let mut minus_run = 0usize;
         for c in text.chars() {
             match c {
                 '(' => depth += 1,
                 ')' => depth = depth.saturating_sub(1),
                 _ => {}
             }
-            deepest = deepest.max(depth);
+            match c {
+                '-' => minus_run += 1,
+                c if c.is_whitespace() => {}
+                _ => minus_run = 0,
+            }
+            deepest = deepest.max(depth + minus_run);
         }
         if deepest > MAX_NESTING || text.len() > MAX_LENGTH {
             return Err(err(format!(
