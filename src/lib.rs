@@ -7,6 +7,7 @@
 //! ([`wrench`]: the convention is stated there, once). [`analytic`] holds the closed-form
 //! solution of the seed paper's three-member manipulator, which the tests compare against.
 
+pub mod actuator;
 pub mod analytic;
 mod compiled;
 pub mod error;

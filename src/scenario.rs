@@ -120,6 +120,9 @@ pub struct Scenario {
     pub duration: f64,
     /// What a prescribed motion outside the joint limits does.
     pub limit_policy: LimitPolicy,
+    /// Per joint, its gearbox and motor where the scenario gives one (motor-side numbers in the
+    /// sizing report; see [`crate::actuator`]).
+    pub actuators: Vec<Option<crate::actuator::Actuator>>,
 }
 
 /// The most steps a run may take (about 200 MB of per-step results if all were kept).
@@ -188,6 +191,7 @@ impl Scenario {
             dt,
             duration,
             limit_policy: LimitPolicy::Warn,
+            actuators: vec![None; model.joints.len()],
         }
     }
 

@@ -59,6 +59,8 @@ enum Component {
 struct JointSpec {
     /// An expression of t, or a number (a joint held at that position).
     motion: Option<Component>,
+    /// The joint's gearbox and motor.
+    actuator: Option<crate::actuator::Actuator>,
     table: Option<String>,
     column: Option<String>,
     effort: Option<Component>,
@@ -394,6 +396,17 @@ impl ScenarioFile {
                     v0: js.v0.unwrap_or(0.0),
                 }
             };
+            if let Some(a) = &js.actuator {
+                let at = format!("{c} actuator");
+                a.validate(&at)?;
+                if !matches!(drive, Drive::Prescribed(_)) {
+                    return Err(Error::scenario(
+                        at,
+                        "is only for a prescribed joint so far: on a free joint the rotor's reflected inertia and the friction would change the motion, which the dynamics do not include yet",
+                    ));
+                }
+                s.actuators[j] = Some(a.clone());
+            }
             s.drives[j] = drive;
         }
         apply_mimics(&model, &mut s, name)?;

@@ -81,6 +81,73 @@ impl LimitCheck {
     }
 }
 
+/// A joint's motor and gearbox over a run (see [`crate::actuator`]): the motor-side peaks and
+/// RMS, the losses, and each against its rating where the actuator gives one.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct ActuatorSizing {
+    /// Gear ratio N.
+    pub ratio: f64,
+    /// Peak |motor torque| (N·m) and when.
+    pub peak_torque: Peak,
+    /// RMS motor torque over the run (N·m).
+    pub rms_torque: f64,
+    /// Peak |motor speed| (rad/s) and when.
+    pub peak_speed: Peak,
+    /// Peak |current| (A), where k_t is given.
+    pub peak_current: Option<Peak>,
+    /// ∫ I² R dt (J), where k_t and R are given.
+    pub copper_loss: Option<f64>,
+    /// ∫ |τ_m ω| dt (J): the mechanical energy through the motor either way.
+    pub mechanical_energy: f64,
+    /// The peak motor torque against `peak_torque`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub motor_peak: Option<LimitCheck>,
+    /// The RMS motor torque against `rated_torque`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub motor_rms: Option<LimitCheck>,
+    /// The peak motor speed against `max_speed`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub motor_speed: Option<LimitCheck>,
+    /// Every operating point against the torque–speed envelope: `limit` is the envelope's
+    /// torque at the worst point, `peak` that point's |torque|, `margin` the smallest
+    /// (envelope − |τ_m|)/envelope over the run; where the envelope is 0 or below, the margin
+    /// is −∞ unless the torque is 0 too.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub envelope: Option<LimitCheck>,
+    /// When the envelope's smallest margin occurred (s).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub envelope_time: Option<f64>,
+    /// The peak joint effort (the gearbox's output) against `gear_peak_torque`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub gear_peak: Option<LimitCheck>,
+    /// The RMS joint effort against `gear_rated_torque`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub gear_rms: Option<LimitCheck>,
+    /// The peak motor speed (the gearbox's input) against `max_input_speed`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub gear_speed: Option<LimitCheck>,
+}
+
+impl ActuatorSizing {
+    /// Every verdict, named.
+    pub fn checks(&self) -> [(&'static str, Option<LimitCheck>); 7] {
+        [
+            ("motor peak torque", self.motor_peak),
+            ("motor RMS torque", self.motor_rms),
+            ("motor speed", self.motor_speed),
+            ("torque-speed envelope", self.envelope),
+            ("gearbox peak torque", self.gear_peak),
+            ("gearbox RMS torque", self.gear_rms),
+            ("gearbox input speed", self.gear_speed),
+        ]
+    }
+
+    /// False if any rating is given and exceeded.
+    pub fn pass(&self) -> bool {
+        self.checks().iter().all(|(_, c)| c.is_none_or(|c| c.pass))
+    }
+}
+
 /// One joint's sizing numbers over a run.
 #[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct JointSizing {
@@ -125,12 +192,17 @@ pub struct JointSizing {
     /// The peak |velocity| against `<limit velocity>`, where the URDF gives one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity_limit: Option<LimitCheck>,
+    /// The joint's motor and gearbox, where the scenario gives them.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub actuator: Option<ActuatorSizing>,
 }
 
 impl JointSizing {
     /// False if a rating is given and exceeded.
     pub fn pass(&self) -> bool {
-        self.effort_limit.is_none_or(|c| c.pass) && self.velocity_limit.is_none_or(|c| c.pass)
+        self.effort_limit.is_none_or(|c| c.pass)
+            && self.velocity_limit.is_none_or(|c| c.pass)
+            && self.actuator.as_ref().is_none_or(|a| a.pass())
     }
 
     /// True if the joint has an effort or velocity rating.
@@ -174,6 +246,19 @@ impl Sizing {
                     crate::text::short(c.limit),
                     fixed(100.0 * c.margin, 1)
                 ));
+            }
+            if let Some(a) = &j.actuator {
+                for (what, c) in a.checks() {
+                    if let Some(c) = c.filter(|c| !c.pass) {
+                        out.push(format!(
+                            "joint \"{}\": {what} {} exceeds its rating {} (margin {}%)",
+                            j.name,
+                            crate::text::short(c.peak),
+                            crate::text::short(c.limit),
+                            fixed(100.0 * c.margin, 1)
+                        ));
+                    }
+                }
             }
         }
         out
@@ -289,6 +374,42 @@ impl Sizing {
             s,
             "  (effort in N*m for revolute joints and N for prismatic ones; velocity in rad/s or m/s)"
         );
+        for j in &self.joints {
+            let Some(a) = &j.actuator else { continue };
+            let _ = writeln!(
+                s,
+                "  actuator of {} (N = {}): motor peak {} N*m at t = {} s, RMS {} N*m, peak speed {} rad/s{}{}, mechanical energy {} J",
+                j.name,
+                crate::text::short(a.ratio),
+                fixed(a.peak_torque.value, 6),
+                crate::text::short(a.peak_torque.time),
+                fixed(a.rms_torque, 6),
+                fixed(a.peak_speed.value, 6),
+                a.peak_current
+                    .map(|i| format!(", peak current {} A", fixed(i.value, 6)))
+                    .unwrap_or_default(),
+                a.copper_loss
+                    .map(|c| format!(", copper loss {} J", fixed(c, 6)))
+                    .unwrap_or_default(),
+                fixed(a.mechanical_energy, 6),
+            );
+            let verdicts: Vec<String> = a
+                .checks()
+                .iter()
+                .filter_map(|(what, c)| {
+                    c.map(|c| {
+                        format!(
+                            "{what} {} ({}%)",
+                            if c.pass { "PASS" } else { "FAIL" },
+                            percent(c.margin)
+                        )
+                    })
+                })
+                .collect();
+            if !verdicts.is_empty() {
+                let _ = writeln!(s, "    {}", verdicts.join(", "));
+            }
+        }
         for j in self
             .joints
             .iter()
@@ -350,6 +471,65 @@ struct Acc {
     peak_impact_moment: Peak,
     /// Previous sample: (t, effort², |P|, P, |stop load|).
     prev: Option<(f64, f64, f64, f64, f64)>,
+    /// The motor's side, for a joint with an actuator.
+    motor: Option<MotorAcc>,
+}
+
+/// A motor's running numbers.
+#[derive(Clone, Debug, Default)]
+struct MotorAcc {
+    peak_torque: Peak,
+    peak_speed: Peak,
+    peak_current: Peak,
+    /// ∫ τ_m² dt, ∫ I² R dt, ∫ |τ_m ω| dt (trapezoid).
+    sq: f64,
+    copper: f64,
+    energy: f64,
+    /// Smallest envelope margin: (margin, envelope torque, |τ_m|, t).
+    envelope: Option<(f64, f64, f64, f64)>,
+    /// Previous sample: (t, τ_m², I² R, |τ_m ω|).
+    prev: Option<(f64, f64, f64, f64)>,
+}
+
+/// A motor's numbers over the run and their verdicts.
+fn actuator_sizing(
+    act: &crate::actuator::Actuator,
+    m: &MotorAcc,
+    joint: &Acc,
+    duration: f64,
+) -> ActuatorSizing {
+    let rms = |sq: f64, peak: f64| {
+        if duration > 0.0 {
+            (sq / duration).sqrt()
+        } else {
+            peak
+        }
+    };
+    let rms_torque = rms(m.sq, m.peak_torque.value);
+    let rms_effort = rms(joint.sq, joint.peak_effort.value);
+    let check = |limit: Option<f64>, peak: f64| limit.and_then(|l| LimitCheck::new(l, peak));
+    ActuatorSizing {
+        ratio: act.ratio,
+        peak_torque: m.peak_torque,
+        rms_torque,
+        peak_speed: m.peak_speed,
+        peak_current: act.kt.map(|_| m.peak_current),
+        copper_loss: act.kt.zip(act.resistance).map(|_| m.copper),
+        mechanical_energy: m.energy,
+        motor_peak: check(act.peak_torque, m.peak_torque.value),
+        motor_rms: check(act.rated_torque, rms_torque),
+        motor_speed: check(act.max_speed, m.peak_speed.value),
+        envelope: m.envelope.map(|(margin, env, tq, _)| LimitCheck {
+            limit: env,
+            peak: tq,
+            margin,
+            pass: margin >= 0.0,
+        }),
+        envelope_time: m.envelope.map(|e| e.3),
+        gear_peak: check(act.gear_peak_torque, joint.peak_effort.value),
+        gear_rms: check(act.gear_rated_torque, rms_effort),
+        gear_speed: check(act.max_input_speed, m.peak_speed.value),
+    }
 }
 
 /// Accumulates the sizing numbers step by step.
@@ -358,6 +538,8 @@ pub struct SizingTracker {
     acc: Vec<Acc>,
     /// Per joint: false where it has no motor (see [`JointSizing::motor`]).
     motor: Vec<bool>,
+    /// Per joint: its gearbox and motor, where the scenario gives them.
+    actuators: Vec<Option<crate::actuator::Actuator>>,
     t0: Option<f64>,
     t1: f64,
 }
@@ -368,6 +550,7 @@ impl SizingTracker {
         SizingTracker {
             acc: vec![Acc::default(); model.joints.len()],
             motor: vec![true; model.joints.len()],
+            actuators: vec![None; model.joints.len()],
             t0: None,
             t1: 0.0,
         }
@@ -378,6 +561,12 @@ impl SizingTracker {
     /// `<limit effort>`.
     pub fn mark_motors(&mut self, model: &Model, scenario: &crate::scenario::Scenario) {
         use crate::scenario::Drive;
+        for (j, a) in scenario.actuators.iter().enumerate() {
+            if j < self.actuators.len() {
+                self.actuators[j] = a.clone();
+                self.acc[j].motor = a.as_ref().map(|_| MotorAcc::default());
+            }
+        }
         for (j, d) in scenario.drives.iter().enumerate() {
             if let Drive::Effort { effort, .. } = d {
                 let passive = effort.is_constant() && effort.value(0.0).is_ok_and(|e| e == 0.0);
@@ -428,6 +617,40 @@ impl SizingTracker {
                 };
             }
             a.prev = Some((t, e2, pa, p, stop));
+            if let (Some(act), Some(m)) = (&self.actuators[j], a.motor.as_mut()) {
+                let s = &r.joints[j];
+                let mp = act.motor(e, s.velocity, s.acceleration);
+                m.peak_torque.record(mp.torque.abs(), t);
+                m.peak_speed.record(mp.speed.abs(), t);
+                if let Some(i) = mp.current {
+                    m.peak_current.record(i.abs(), t);
+                }
+                if let Some(env) = act.envelope(mp.speed) {
+                    let tq = mp.torque.abs();
+                    let margin = if env > 0.0 {
+                        (env - tq) / env
+                    } else if tq == 0.0 {
+                        0.0
+                    } else {
+                        f64::NEG_INFINITY
+                    };
+                    if m.envelope.is_none_or(|(w, ..)| margin < w) {
+                        m.envelope = Some((margin, env, tq, t));
+                    }
+                }
+                let (t2, cu, pw) = (
+                    mp.torque * mp.torque,
+                    mp.copper_loss.unwrap_or(0.0),
+                    mp.power.abs(),
+                );
+                if let Some((tp, t2p, cup, pwp)) = m.prev {
+                    let h = 0.5 * (t - tp);
+                    m.sq += h * (t2 + t2p);
+                    m.copper += h * (cu + cup);
+                    m.energy += h * (pw + pwp);
+                }
+                m.prev = Some((t, t2, cu, pw));
+            }
         }
     }
 
@@ -439,7 +662,8 @@ impl SizingTracker {
             .iter()
             .zip(&self.acc)
             .zip(&self.motor)
-            .map(|((joint, a), &motor)| {
+            .zip(&self.actuators)
+            .map(|(((joint, a), &motor), act)| {
                 let fixed = joint.kind == JointKind::Fixed;
                 let rms = if duration > 0.0 {
                     (a.sq / duration).sqrt()
@@ -477,6 +701,10 @@ impl SizingTracker {
                     motor: motor && !fixed,
                     effort_limit,
                     velocity_limit,
+                    actuator: act
+                        .as_ref()
+                        .zip(a.motor.as_ref())
+                        .map(|(act, m)| actuator_sizing(act, m, a, duration)),
                 }
             })
             .collect();
