@@ -19,6 +19,19 @@ pub struct PlotData {
     /// The reference curve's name in the legends ("closed form" for the seed arm,
     /// "reference (RNEA)", "reference (forward dynamics)").
     pub reference_label: String,
+    /// Per joint with an actuator: its motor's operating points, for the torque–speed chart.
+    pub motor: Vec<Option<MotorSeries>>,
+}
+
+/// A motor's operating points over a run, and what its chart draws them against.
+#[derive(Clone, Debug)]
+pub struct MotorSeries {
+    pub actuator: crate::actuator::Actuator,
+    /// Motor speed (rad/s) and torque (N·m) at the plotted instants.
+    pub speed: Vec<f64>,
+    pub torque: Vec<f64>,
+    /// The run's RMS speed and RMS torque (the RMS point), set when the run ends.
+    pub rms: Option<(f64, f64)>,
 }
 
 impl PlotData {
@@ -33,6 +46,7 @@ impl PlotData {
                 .collect(),
             constraint: (0..n).map(|_| Default::default()).collect(),
             reference_label: "reference".to_string(),
+            motor: vec![None; n],
         }
     }
 }
@@ -279,6 +293,13 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
             JointKind::Prismatic => ("force (N)", "force"),
             _ => ("torque (N·m)", "torque"),
         };
+        if let Some(m) = data.motor.get(j).and_then(|m| m.as_ref()) {
+            files.extend(motor_chart(
+                &dir.join(format!("{}_motor", stems[j])),
+                &joint.name,
+                m,
+            )?);
+        }
         if joint.kind != JointKind::Fixed {
             let stem = dir.join(format!("{}_effort", stems[j]));
             let mut lines = vec![Line {
@@ -333,4 +354,85 @@ pub fn write_plots(dir: &Path, model: &Model, data: &PlotData) -> Result<Vec<Pat
         )?);
     }
     Ok(files)
+}
+
+/// The operating-point chart of a joint's motor: every plotted instant's (speed, torque), the
+/// RMS point, against the peak torque–speed envelope and the continuous (rated) torque.
+fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>> {
+    let a = &m.actuator;
+    let w_max = m
+        .speed
+        .iter()
+        .fold(0.0f64, |x, w| x.max(w.abs()))
+        .max(a.no_load_speed.unwrap_or(0.0))
+        .max(a.max_speed.unwrap_or(0.0));
+    let w_max = if w_max > 0.0 { w_max } else { 1.0 };
+    let mut envelope_x = Vec::new();
+    let mut upper = Vec::new();
+    let mut lower = Vec::new();
+    if let Some(peak) = a.peak_torque {
+        let w0 = a.no_load_speed.unwrap_or(f64::INFINITY).min(w_max);
+        for k in 0..=40 {
+            let w = -w0 + 2.0 * w0 * k as f64 / 40.0;
+            let env = a.envelope(w).unwrap_or(peak).max(0.0);
+            envelope_x.push(w);
+            upper.push(env);
+            lower.push(-env);
+        }
+    }
+    let rated_x = [-w_max, w_max];
+    let rated = a.rated_torque.map(|r| ([r, r], [-r, -r]));
+    let rms = m.rms.map(|(w, t)| ([w], [t]));
+    let mut lines = vec![Line {
+        label: format!("{joint} operating points"),
+        x: &m.speed,
+        y: &m.torque,
+        markers: true,
+    }];
+    if !envelope_x.is_empty() {
+        lines.push(Line {
+            label: "peak envelope".to_string(),
+            x: &envelope_x,
+            y: &upper,
+            markers: false,
+        });
+        lines.push(Line {
+            label: "peak envelope (reverse)".to_string(),
+            x: &envelope_x,
+            y: &lower,
+            markers: false,
+        });
+    }
+    if let Some((up, down)) = &rated {
+        lines.push(Line {
+            label: "rated (continuous) torque".to_string(),
+            x: &rated_x,
+            y: up,
+            markers: false,
+        });
+        lines.push(Line {
+            label: "rated torque (reverse)".to_string(),
+            x: &rated_x,
+            y: down,
+            markers: false,
+        });
+    }
+    if let Some((w, t)) = &rms {
+        lines.push(Line {
+            label: "RMS point".to_string(),
+            x: w,
+            y: t,
+            markers: true,
+        });
+    }
+    chart(
+        stem,
+        &format!(
+            "{joint}: motor operating points (N = {})",
+            crate::text::short(a.ratio)
+        ),
+        "motor speed (rad/s)",
+        "motor torque (N·m)",
+        &lines,
+    )
 }

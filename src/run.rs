@@ -267,6 +267,7 @@ pub fn simulate_with(
     let mut times = Vec::new();
     let (dt, duration, n) = (scenario.dt, scenario.duration, scenario.num_steps());
     let gravity = scenario.gravity;
+    let actuators = scenario.actuators.clone();
     let mut sim = Simulation::new(model.clone(), scenario)?;
     let mut log = match &options.log {
         Some(lo) => {
@@ -313,6 +314,14 @@ pub fn simulate_with(
         let mut p =
             crate::plot::PlotData::new(&model, if use_reference { &all_joints } else { &[] });
         p.reference_label = reference.kind().label().to_string();
+        for (j, a) in actuators.iter().enumerate() {
+            p.motor[j] = a.clone().map(|actuator| crate::plot::MotorSeries {
+                actuator,
+                speed: Vec::new(),
+                torque: Vec::new(),
+                rms: None,
+            });
+        }
         p
     });
     // About a thousand points a line: smooth to the eye, small files.
@@ -373,6 +382,12 @@ pub fn simulate_with(
                     p.constraint[j][k].push(cf[k]);
                     p.constraint[j][k + 3].push(ct[k]);
                 }
+                if let Some(m) = p.motor[j].as_mut() {
+                    let s = &r.joints[j];
+                    let mp = m.actuator.motor(w.actuation, s.velocity, s.acceleration);
+                    m.speed.push(mp.speed);
+                    m.torque.push(mp.torque);
+                }
             }
             for (j, w) in refw.unwrap_or(&[]).iter().enumerate() {
                 let value = match lagrange {
@@ -419,7 +434,16 @@ pub fn simulate_with(
         None => None,
     };
     outcome?;
-    if let (Some(dir), Some(p)) = (&options.plot, &plot) {
+    let sizing = sizing.finish(&model);
+    if let (Some(dir), Some(p)) = (&options.plot, plot.as_mut()) {
+        // The RMS point: the run's RMS speed (from the plotted samples) and RMS torque.
+        for (m, js) in p.motor.iter_mut().zip(&sizing.joints) {
+            if let (Some(m), Some(a)) = (m.as_mut(), &js.actuator) {
+                let n = m.speed.len().max(1) as f64;
+                let w = (m.speed.iter().map(|w| w * w).sum::<f64>() / n).sqrt();
+                m.rms = Some((w, a.rms_torque));
+            }
+        }
         crate::plot::write_plots(dir, &model, p)?;
     }
     times.sort_by(|a, b| a.t.total_cmp(&b.t));
@@ -439,7 +463,7 @@ pub fn simulate_with(
             m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
             load_warnings: model.warnings.clone(),
-            sizing: sizing.finish(&model),
+            sizing,
         },
         summary,
     ))

@@ -218,3 +218,48 @@ fn bad_actuator_numbers_are_refused() {
         assert!(e.contains(want), "{to}: {e}");
     }
 }
+
+/// `--plot` draws the motor's operating-point chart: a PNG of the charts' stated size
+/// (1100 × 640) and an SVG naming the envelope, the rated torque and the RMS point.
+#[test]
+fn the_operating_point_chart_is_drawn() {
+    let dir =
+        std::env::temp_dir().join(format!("kinetostat-actuator-chart-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let text = scenario(0.1, 400.0).replace(
+        "robot = \"three_member.urdf\"",
+        &format!("robot = {:?}", robots.join("three_member.urdf").display()),
+    );
+    std::fs::write(dir.join("a.toml"), text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kinetostat"))
+        .current_dir(&dir)
+        .args(["simulate", "--scenario", "a.toml", "--plot", "plots", "-q"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let png = std::fs::read(dir.join("plots/joint_a_motor.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let (w, h) = (
+        u32::from_be_bytes(png[16..20].try_into().unwrap()),
+        u32::from_be_bytes(png[20..24].try_into().unwrap()),
+    );
+    assert_eq!((w, h), (1100, 640));
+    let svg = std::fs::read_to_string(dir.join("plots/joint_a_motor.svg")).unwrap();
+    for label in [
+        "peak envelope",
+        "rated (continuous) torque",
+        "RMS point",
+        "joint_a operating points",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    // A joint without an actuator has no such chart.
+    assert!(!dir.join("plots/joint_b_motor.png").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
