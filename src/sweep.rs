@@ -100,6 +100,8 @@ pub enum Parameter {
     JointOrigin { joint: usize, axis: usize },
     /// The same component moved by the value (m) from the URDF's.
     JointOffset { joint: usize, axis: usize },
+    /// The gear ratio of the joint's actuator (the base scenario gives the actuator).
+    GearRatio { joint: usize },
 }
 
 /// One swept parameter and its values.
@@ -359,11 +361,12 @@ impl Sweep {
                 "load_scale" => &["load"],
                 "link_mass" => &["link"],
                 "joint_origin" | "joint_offset" => &["joint", "axis"],
+                "gear_ratio" => &["joint"],
                 other => {
                     return Err(Error::scenario(
                         &ctx,
                         format!(
-                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_origin\", \"joint_offset\""
+                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_origin\", \"joint_offset\", \"gear_ratio\""
                         ),
                     ));
                 }
@@ -468,6 +471,22 @@ impl Sweep {
                     }
                     (Parameter::LinkMass { link }, format!("link_mass({lname})"))
                 }
+                "gear_ratio" => {
+                    let jname = need(&v.joint, "joint")?;
+                    let joint = model.require_joint(&jname, &ctx)?;
+                    if scenario.actuators.get(joint).is_none_or(|a| a.is_none()) {
+                        return Err(Error::scenario(
+                            &ctx,
+                            format!(
+                                "joint \"{jname}\" has no actuator in the base scenario: give it [joints.{jname}.actuator]"
+                            ),
+                        ));
+                    }
+                    (
+                        Parameter::GearRatio { joint },
+                        format!("gear_ratio({jname})"),
+                    )
+                }
                 _ => {
                     let jname = need(&v.joint, "joint")?;
                     let joint = model.require_joint(&jname, &ctx)?;
@@ -533,6 +552,9 @@ impl Sweep {
                             | Parameter::JointOffset { joint: y, axis: k },
                         ) => x == y && i == k,
                         (Parameter::TimeScale, Parameter::TimeScale) => true,
+                        (Parameter::GearRatio { joint: x }, Parameter::GearRatio { joint: y }) => {
+                            x == y
+                        }
                         _ => false,
                     };
                 if clash {
@@ -602,6 +624,9 @@ impl Sweep {
                     *joint < model.joints.len() && *axis < 3
                 }
                 Parameter::LoadScale { load } => load.is_none_or(|l| l < scenario.loads.len()),
+                Parameter::GearRatio { joint } => {
+                    scenario.actuators.get(*joint).is_some_and(|a| a.is_some())
+                }
                 Parameter::TimeScale => !scenario
                     .drives
                     .iter()
@@ -694,6 +719,14 @@ impl Sweep {
                                 *f = f.affine(x, 0.0);
                             }
                         }
+                    }
+                }
+                Parameter::GearRatio { joint } => {
+                    if x <= 0.0 {
+                        return Err(Error::scenario(ctx, "a gear ratio must be positive"));
+                    }
+                    if let Some(Some(a)) = s.actuators.get_mut(*joint) {
+                        a.ratio = x;
                     }
                 }
                 Parameter::TimeScale => {

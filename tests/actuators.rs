@@ -263,3 +263,69 @@ fn the_operating_point_chart_is_drawn() {
     assert!(!dir.join("plots/joint_b_motor.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The sweep parameter `gear_ratio` sets the actuator's ratio: each row's motor numbers are
+/// those of its ratio (the peak motor speed is N·max|φ̇| = N·0.2π exactly), and a ratio whose
+/// motor torque passes its peak rating is "ok" where a smaller one that exceeds it is
+/// "exceeded".
+#[test]
+fn a_gear_ratio_sweep_runs_each_ratio() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-gear-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let base = scenario(0.1, 400.0)
+        .replace(
+            "robot = \"three_member.urdf\"",
+            &format!("robot = {:?}", robots.join("three_member.urdf").display()),
+        )
+        .replace("duration = 1.5", "duration = 0.5");
+    std::fs::write(dir.join("base.toml"), base).unwrap();
+    std::fs::write(
+        dir.join("ratio.toml"),
+        "scenario = \"base.toml\"\n[[vary]]\nparameter = \"gear_ratio\"\njoint = \"joint_a\"\nvalues = [5.0, 50.0]\n",
+    )
+    .unwrap();
+    let f = kinetostat::sweep::SweepFile::read(&dir.join("ratio.toml")).unwrap();
+    let res = f
+        .run(&kinetostat::sweep::SweepOptions {
+            jobs: Some(1),
+            mcap_dir: None,
+            progress: None,
+            shard: None,
+        })
+        .unwrap();
+    assert_eq!(res.parameters, ["gear_ratio(joint_a)"]);
+    for (row, n) in res.rows.iter().zip([5.0, 50.0]) {
+        let a = row.sizing.as_ref().unwrap().joints[1]
+            .actuator
+            .clone()
+            .unwrap();
+        assert_eq!(a.ratio, n);
+        let w = n * 0.2 * PI;
+        assert!(
+            (a.peak_speed.value - w).abs() < 1e-9 * w,
+            "{} vs {w}",
+            a.peak_speed.value
+        );
+    }
+    // At N = 5 the joint drives the motor back (M12 < 0 < φ̇ on 0..0.5 s): the motor must
+    // hold up to |M12|·0.8/5 ≈ 0.18 N·m, over its 0.1 N·m peak.
+    assert_eq!(res.rows[0].status, kinetostat::sweep::RunStatus::Exceeded);
+    assert_eq!(res.rows[1].status, kinetostat::sweep::RunStatus::Ok);
+    // A sweep over the ratio of a joint without an actuator is refused, naming it.
+    std::fs::write(
+        dir.join("bad.toml"),
+        "scenario = \"base.toml\"\n[[vary]]\nparameter = \"gear_ratio\"\njoint = \"joint_b\"\nvalues = [5.0]\n",
+    )
+    .unwrap();
+    let e = kinetostat::sweep::SweepFile::read(&dir.join("bad.toml"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("joint \"joint_b\" has no actuator in the base scenario"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
