@@ -269,17 +269,8 @@ impl TimeFunction {
                     return Err(err(format!("evaluates to {c}, which is not finite")));
                 }
                 Ok(TimeFunction {
-                    text: text.to_string(),
-                    exprs: None,
-                    fast: [None, None, None],
-                    jet: None,
                     constant: c,
-                    own: false,
-                    table: None,
-                    scale: 1.0,
-                    offset: 0.0,
-                    time_scale: 1.0,
-                    origin: context.into(),
+                    ..TimeFunction::bare(text.to_string(), context.into())
                 })
             }
             [v] if v == "t" && !derivatives => {
@@ -291,17 +282,9 @@ impl TimeFunction {
                     crate::compiled::Compiled::verified(e.unparse(), "t", |t| e.eval(&[t]).ok())
                 });
                 Ok(TimeFunction {
-                    text: text.to_string(),
                     exprs: Some(exprs),
                     fast,
-                    jet: None,
-                    constant: 0.0,
-                    own: false,
-                    table: None,
-                    scale: 1.0,
-                    offset: 0.0,
-                    time_scale: 1.0,
-                    origin: context.into(),
+                    ..TimeFunction::bare(text.to_string(), context.into())
                 })
             }
             [v] if v == "t" => {
@@ -324,20 +307,12 @@ impl TimeFunction {
                     crate::compiled::Compiled::verified_jet(exprs[0].unparse(), "t", |k, t| {
                         exprs[k].eval(&[t]).ok()
                     });
-                let f = TimeFunction {
-                    text: text.to_string(),
+                Ok(TimeFunction {
                     exprs: Some(exprs),
                     fast,
                     jet,
-                    constant: 0.0,
-                    own: false,
-                    table: None,
-                    scale: 1.0,
-                    offset: 0.0,
-                    time_scale: 1.0,
-                    origin: context.into(),
-                };
-                Ok(f)
+                    ..TimeFunction::bare(text.to_string(), context.into())
+                })
             }
             _ => {
                 let unknown: Vec<&String> = vars.iter().filter(|v| *v != "t").collect();
@@ -371,51 +346,44 @@ impl TimeFunction {
             return Ok(f);
         }
         Ok(TimeFunction {
-            text: text.to_string(),
+            jet: Some(program),
+            own: true,
+            ..TimeFunction::bare(text.to_string(), context.into())
+        })
+    }
+
+    /// The fields every kind of function starts from: no expression, program, table or
+    /// scaling, the value 0.
+    fn bare(text: String, origin: std::sync::Arc<str>) -> TimeFunction {
+        TimeFunction {
+            text,
             exprs: None,
             fast: [None, None, None],
-            jet: Some(program),
+            jet: None,
             constant: 0.0,
-            own: true,
+            own: false,
             table: None,
             scale: 1.0,
             offset: 0.0,
             time_scale: 1.0,
-            origin: context.into(),
-        })
+            origin,
+        }
     }
 
     /// A constant function.
     pub fn constant(value: f64) -> TimeFunction {
         TimeFunction {
-            text: format!("{value}"),
-            exprs: None,
-            fast: [None, None, None],
-            jet: None,
             constant: value,
-            own: false,
-            table: None,
-            scale: 1.0,
-            offset: 0.0,
-            time_scale: 1.0,
-            origin: "".into(),
+            ..TimeFunction::bare(format!("{value}"), "".into())
         }
     }
 
     /// A law through time/position samples (a C² cubic spline).
     pub fn from_table(table: crate::table::TableLaw) -> TimeFunction {
+        let text = format!("table {}", table.source());
         TimeFunction {
-            text: format!("table {}", table.source()),
-            exprs: None,
-            fast: [None, None, None],
-            jet: None,
-            constant: 0.0,
-            own: false,
             table: Some(std::sync::Arc::new(table)),
-            scale: 1.0,
-            offset: 0.0,
-            time_scale: 1.0,
-            origin: "".into(),
+            ..TimeFunction::bare(text, "".into())
         }
     }
 

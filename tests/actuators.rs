@@ -53,16 +53,10 @@ enabled = false
     )
 }
 
-fn phi2(t: f64) -> (f64, f64, f64) {
-    (
-        -0.4 * (PI * t / 2.0).cos().powi(2),
-        0.2 * PI * (PI * t).sin(),
-        0.2 * PI * PI * (PI * t).cos(),
-    )
-}
-fn s3(t: f64) -> (f64, f64, f64) {
-    (1.2 - 8.0 * t.powi(3), -24.0 * t * t, -48.0 * t)
-}
+// The laws and their derivatives, differentiated by hand.
+#[path = "common/seed_laws.rs"]
+mod seed_laws;
+use seed_laws::{phi2, s3};
 
 fn sizing(text: &str) -> kinetostat::sizing::ActuatorSizing {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");

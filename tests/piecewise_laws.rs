@@ -45,19 +45,10 @@ const STATE_TOL: f64 = 1e-12;
 // ---------------------------------------------------------------------------------------------
 // The laws, differentiated by hand.
 
-/// φ2(t) = −0.4 cos²(πt/2) and its derivatives.
-fn phi2(t: f64) -> (f64, f64, f64) {
-    (
-        -0.4 * (PI * t / 2.0).cos().powi(2),
-        0.2 * PI * (PI * t).sin(),
-        0.2 * PI * PI * (PI * t).cos(),
-    )
-}
-
-/// S3(t) = 1.2 − 8t³ and its derivatives.
-fn s3(t: f64) -> (f64, f64, f64) {
-    (1.2 - 8.0 * t.powi(3), -24.0 * t * t, -48.0 * t)
-}
+// The laws and their derivatives, differentiated by hand.
+#[path = "common/seed_laws.rs"]
+mod seed_laws;
+use seed_laws::{phi2, s3};
 
 /// 0.1·smoothstep(0.1, 0.3, t), with the derivatives of the piece in force just after t (so
 /// t = 0.1 takes the inside piece and t = 0.3 the constant one). Inside, with u = (t − 0.1)/0.2:

@@ -9,7 +9,6 @@ use kinetostat::analytic::{SeedArm, SeedReference};
 use kinetostat::seed;
 use kinetostat::sim::{Simulation, StepResult};
 use nalgebra::Vector3;
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 const G: f64 = 9.81;
@@ -18,17 +17,10 @@ const M3: f64 = 7800.0 * 1e-4 * 0.7;
 const L2: f64 = 0.5;
 const A: f64 = 0.01; // side of the square section
 
-/// The laws and their derivatives, differentiated by hand.
-fn phi2(t: f64) -> (f64, f64, f64) {
-    (
-        -0.4 * (PI * t / 2.0).cos().powi(2),
-        0.2 * PI * (PI * t).sin(),
-        0.2 * PI * PI * (PI * t).cos(),
-    )
-}
-fn s3(t: f64) -> (f64, f64, f64) {
-    (1.2 - 8.0 * t.powi(3), -24.0 * t * t, -48.0 * t)
-}
+// The laws and their derivatives, differentiated by hand.
+#[path = "common/seed_laws.rs"]
+mod seed_laws;
+use seed_laws::{phi2, s3};
 
 /// Inertia about A: members 2 and 3 as solid a×a×l boxes (parallel axis), by hand.
 fn j_a_by_hand() -> f64 {
