@@ -30,6 +30,8 @@ fn bench(c: &mut Criterion) {
         resistance: Some(1.5),
         viscous: 1e-5,
         coulomb: 1e-3,
+        joint_friction: 0.0,
+        envelope_points: None,
     });
     let mut g = c.benchmark_group("seed_run_sizing");
     g.measurement_time(Duration::from_secs(8));

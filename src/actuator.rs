@@ -6,14 +6,37 @@
 //! rad/m, a lead screw's 2π/lead):
 //!
 //! - motor speed ω = N q̇;
-//! - motor torque τ_m = τ/(N η_d) where the motor drives the joint (τ q̇ ≥ 0: the power flows
-//!   from the motor through the gearbox), τ η_b/N where the joint drives the motor back
-//!   (τ q̇ < 0), plus (J_rotor + J_gear) N q̈ to accelerate the rotor and the gearbox's input,
-//!   plus friction c_v ω + c_c sign(ω) (none at ω = 0);
+//! - the gearbox's output torque τ_out = τ + f sign(q̇): the joint's axial effort plus the
+//!   joint-side Coulomb friction f (`joint_friction`, by default the URDF's
+//!   `<dynamics friction>`) that the drive overcomes;
+//! - motor torque τ_m = τ_out/(N η_d) where the motor drives the joint (τ_out q̇ ≥ 0: the power
+//!   flows from the motor through the gearbox), τ_out η_b/N where the joint drives the motor
+//!   back (τ_out q̇ < 0), plus (J_rotor + J_gear) N q̈ to accelerate the rotor and the
+//!   gearbox's input, plus friction c_v ω + c_c sign(ω) (none at ω = 0);
 //! - current I = τ_m / k_t and copper loss I² R, where k_t and R are given;
 //! - mechanical power τ_m ω.
 //!
-//! The prescribed motion is unchanged by the drive: the motor supplies what the motion needs.
+//! # Prescribed and free joints
+//!
+//! On a **prescribed** joint the motion is unchanged by the drive: the motor supplies what the
+//! motion needs, and τ is the joint's measured effort ([`Actuator::motor`]).
+//!
+//! On a **free** joint the motor's torque τ_m is the input (`motor_torque` in a scenario file;
+//! none on a passive joint, whose motor is unpowered and back-driven), and the drive changes
+//! the motion ([`crate::sim`]):
+//! - the gearbox puts N η_d τ_m on the joint where τ_m q̇ ≥ 0 and N τ_m / η_b where the motor
+//!   brakes (τ_m q̇ < 0), q̇ taken at the step's start;
+//! - the rotor and the gearbox's input add their reflected inertia (J_rotor + J_gear) N² to the
+//!   joint's diagonal of the mass matrix (MuJoCo's `armature`), exactly, in rapier's own solve;
+//! - the motor's viscous friction adds c_v N² to the joint's damping, integrated implicitly by
+//!   rapier as the URDF's damping is;
+//! - the Coulomb friction, N c_c + f at the joint, acts through a stick–slip impulse (see
+//!   [`crate::sim`]): a joint at rest stays at rest while the friction can hold it, and a moving
+//!   one that the friction would reverse within a step stops on it exactly, so nothing chatters.
+//!
+//! The efficiency acts on the motor's torque alone; the reflected inertia and friction are
+//! taken through the gearbox as N² and N, without it. The report's motor torque of a free joint
+//! is τ_m itself, and its current τ_m / k_t.
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -68,6 +91,12 @@ pub struct Actuator {
     /// envelope, |τ_m| ≤ τ_peak (1 − |ω|/ω₀).
     #[serde(default)]
     pub no_load_speed: Option<f64>,
+    /// The torque–speed envelope as a table of (speed rad/s, torque N·m) points, speeds
+    /// increasing from 0: the torque allowed at |ω| is interpolated linearly between them, and
+    /// no speed beyond the last is allowed (`envelope = [[0, 0.6], [300, 0.55], [500, 0]]`).
+    /// Instead of `peak_torque` and `no_load_speed`'s straight line.
+    #[serde(default, rename = "envelope")]
+    pub envelope_points: Option<Vec<[f64; 2]>>,
     /// The motor's largest speed (rad/s).
     #[serde(default)]
     pub max_speed: Option<f64>,
@@ -83,6 +112,10 @@ pub struct Actuator {
     /// Coulomb friction at the motor (N·m).
     #[serde(default)]
     pub coulomb: f64,
+    /// Coulomb friction at the joint, on the gearbox's output side (N·m, or N for a prismatic
+    /// joint). A scenario file's default is the URDF's `<dynamics friction>`.
+    #[serde(default)]
+    pub joint_friction: f64,
 }
 
 /// The motor's side of one instant.
@@ -98,6 +131,9 @@ pub struct MotorPoint {
     pub copper_loss: Option<f64>,
     /// τ_m ω (W).
     pub power: f64,
+    /// The gearbox's output torque on the joint (N·m, or N): τ + f sign(q̇) on a prescribed
+    /// joint, the drive's generalized force on a free one.
+    pub output: f64,
 }
 
 impl Actuator {
@@ -129,6 +165,7 @@ impl Actuator {
             ("rotor_inertia", self.rotor_inertia),
             ("viscous", self.viscous),
             ("coulomb", self.coulomb),
+            ("joint_friction", self.joint_friction),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(&format!("{name} = {v}"), "must be a non-negative number");
@@ -151,6 +188,34 @@ impl Actuator {
                 return bad(&format!("{name} = {v}"), "must be a positive number");
             }
         }
+        if let Some(pts) = &self.envelope_points {
+            if self.no_load_speed.is_some() {
+                return bad(
+                    "envelope",
+                    "and no_load_speed both give the envelope: keep one",
+                );
+            }
+            if pts.len() < 2 {
+                return bad("envelope", "needs at least two [speed, torque] points");
+            }
+            for (k, [w, tq]) in pts.iter().enumerate() {
+                if !(w.is_finite() && *w >= 0.0 && tq.is_finite() && *tq >= 0.0) {
+                    return bad(
+                        &format!("envelope point {} = [{w}, {tq}]", k + 1),
+                        "must be a non-negative speed (rad/s) and torque (N*m)",
+                    );
+                }
+                if k > 0 && *w <= pts[k - 1][0] {
+                    return bad(
+                        &format!("envelope point {} = [{w}, {tq}]", k + 1),
+                        "must have a larger speed than the point before it",
+                    );
+                }
+            }
+            if pts[0][0] != 0.0 {
+                return bad("envelope", "must start at speed 0");
+            }
+        }
         if self.no_load_speed.is_some() && self.peak_torque.is_none() {
             return bad(
                 "no_load_speed",
@@ -166,21 +231,26 @@ impl Actuator {
     pub fn motor(&self, effort: f64, qd: f64, qdd: f64) -> MotorPoint {
         let n = self.ratio;
         let (ed, eb) = self.efficiencies();
-        let load = if effort * qd >= 0.0 {
-            effort / (n * ed)
+        let out = effort + self.joint_friction * sign(qd);
+        let load = if out * qd >= 0.0 {
+            out / (n * ed)
         } else {
-            effort * eb / n
+            out * eb / n
         };
         let speed = n * qd;
-        let friction = self.viscous * speed
-            + if speed > 0.0 {
-                self.coulomb
-            } else if speed < 0.0 {
-                -self.coulomb
-            } else {
-                0.0
-            };
+        let friction = self.viscous * speed + self.coulomb * sign(speed);
         let torque = load + (self.rotor_inertia + self.gear_inertia) * n * qdd + friction;
+        self.point(speed, torque, out)
+    }
+
+    /// The motor's side of an instant of a free joint driven by motor torque `torque` at joint
+    /// velocity `qd`.
+    #[inline]
+    pub fn driven(&self, torque: f64, qd: f64) -> MotorPoint {
+        self.point(self.ratio * qd, torque, self.joint_torque(torque, qd))
+    }
+
+    fn point(&self, speed: f64, torque: f64, output: f64) -> MotorPoint {
         let current = self.kt.map(|k| torque / k);
         MotorPoint {
             speed,
@@ -188,16 +258,229 @@ impl Actuator {
             current,
             copper_loss: current.zip(self.resistance).map(|(i, r)| i * i * r),
             power: torque * speed,
+            output,
         }
+    }
+
+    /// The generalized force a motor torque `torque` puts on a free joint moving at `qd`
+    /// through the gearbox: N η_d τ_m, or N τ_m / η_b where the motor brakes (τ_m q̇ < 0).
+    #[inline]
+    pub fn joint_torque(&self, torque: f64, qd: f64) -> f64 {
+        let (ed, eb) = self.efficiencies();
+        if torque * qd >= 0.0 {
+            self.ratio * ed * torque
+        } else {
+            self.ratio * torque / eb
+        }
+    }
+
+    /// The reflected inertia on the joint, (J_rotor + J_gear) N² (kg·m², or kg).
+    pub fn armature(&self) -> f64 {
+        (self.rotor_inertia + self.gear_inertia) * self.ratio * self.ratio
+    }
+
+    /// The viscous friction on the joint, c_v N² (N·m·s/rad, or N·s/m).
+    pub fn joint_viscous(&self) -> f64 {
+        self.viscous * self.ratio * self.ratio
+    }
+
+    /// The Coulomb friction on the joint, N c_c + f (N·m, or N).
+    pub fn joint_coulomb(&self) -> f64 {
+        self.ratio * self.coulomb + self.joint_friction
     }
 
     /// The torque the envelope allows at speed ω (N·m): τ_peak (1 − |ω|/ω₀) with a no-load
     /// speed, τ_peak without one; `None` without a peak torque.
+    /// With a table (`envelope`), its interpolated torque, and −∞ beyond its last speed.
     pub fn envelope(&self, speed: f64) -> Option<f64> {
+        let w = speed.abs();
+        if let Some(pts) = &self.envelope_points {
+            let k = pts.partition_point(|p| p[0] <= w);
+            return Some(if k >= pts.len() {
+                if w == pts[pts.len() - 1][0] {
+                    pts[pts.len() - 1][1]
+                } else {
+                    f64::NEG_INFINITY
+                }
+            } else {
+                let ([w0, t0], [w1, t1]) = (pts[k - 1], pts[k]);
+                t0 + (t1 - t0) * (w - w0) / (w1 - w0)
+            });
+        }
         let peak = self.peak_torque?;
         Some(match self.no_load_speed {
-            Some(w0) => peak * (1.0 - speed.abs() / w0),
+            Some(w0) => peak * (1.0 - w / w0),
             None => peak,
         })
+    }
+
+    /// The operating point's margin inside the envelope, (envelope − |τ|)/envelope; where the
+    /// envelope allows 0 or less, 0 for a zero torque within the table's speeds, −∞ otherwise.
+    /// `None` without an envelope.
+    pub fn envelope_margin(&self, speed: f64, torque: f64) -> Option<f64> {
+        let env = self.envelope(speed)?;
+        let tq = torque.abs();
+        Some(if env > 0.0 {
+            (env - tq) / env
+        } else if tq == 0.0 && env > f64::NEG_INFINITY {
+            0.0
+        } else {
+            f64::NEG_INFINITY
+        })
+    }
+}
+
+/// sign(x), 0 at 0.
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// A catalogue of named actuators (`actuators = "catalogue.toml"` in a scenario file, or an
+/// `[actuators.NAME]` table there): each entry is an actuator table, complete or partial.
+///
+/// A joint takes an entry by name, `actuator = "NAME"`, or as the base of its own table,
+/// `[joints.J.actuator] from = "NAME"`, whose other keys override the entry's. Where neither
+/// gives `ratio`, the URDF's `<transmission>` for the joint does (its |mechanicalReduction|);
+/// where neither gives `joint_friction`, the URDF's `<dynamics friction>` does.
+#[derive(Clone, Debug, Default)]
+pub struct Catalogue {
+    /// Where the entries come from, for messages.
+    pub source: String,
+    /// The entries by name.
+    pub entries: std::collections::BTreeMap<String, toml::Table>,
+}
+
+impl Catalogue {
+    /// Reads the catalogue text `text` (labelled `source`): one table per entry.
+    pub fn parse(text: &str, source: &str) -> Result<Catalogue> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
+            Error::scenario(
+                source,
+                format!(
+                    "not a valid actuator catalogue: {}",
+                    e.to_string().trim_end()
+                ),
+            )
+        })?;
+        Catalogue::from_table(table, source)
+    }
+
+    /// A catalogue from its entries' tables.
+    pub fn from_table(table: toml::Table, source: &str) -> Result<Catalogue> {
+        let mut entries = std::collections::BTreeMap::new();
+        for (name, v) in table {
+            match v {
+                toml::Value::Table(t) => {
+                    if t.contains_key("from") {
+                        return Err(Error::scenario(
+                            format!("{source}: [{name}]"),
+                            "a catalogue entry cannot itself take another's (from)",
+                        ));
+                    }
+                    entries.insert(name, t);
+                }
+                _ => {
+                    return Err(Error::scenario(
+                        format!("{source}: {name}"),
+                        "is not a table: each catalogue entry is a table [NAME] of actuator keys",
+                    ));
+                }
+            }
+        }
+        Ok(Catalogue {
+            source: source.to_string(),
+            entries,
+        })
+    }
+
+    /// The entry `name`, or an error at `at` listing the entries there are.
+    pub fn entry(&self, name: &str, at: &str) -> Result<&toml::Table> {
+        self.entries.get(name).ok_or_else(|| {
+            let known: Vec<&str> = self.entries.keys().map(String::as_str).collect();
+            Error::scenario(
+                at,
+                if self.entries.is_empty() {
+                    format!(
+                        "\"{name}\" names a catalogue entry, but the scenario gives no catalogue (actuators = \"FILE\")"
+                    )
+                } else {
+                    format!(
+                        "\"{name}\" is not an entry of the actuator catalogue {}; its entries are {}",
+                        self.source,
+                        known.join(", ")
+                    )
+                },
+            )
+        })
+    }
+
+    /// The actuator that `spec` (an entry's name, or a table that may take an entry `from`)
+    /// gives joint `joint`, with the URDF's defaults; `at` names it in errors.
+    pub fn resolve(
+        &self,
+        spec: &toml::Value,
+        joint: &crate::model::Joint,
+        at: &str,
+    ) -> Result<Actuator> {
+        let mut table = match spec {
+            toml::Value::String(name) => self.entry(name, at)?.clone(),
+            toml::Value::Table(t) => match t.get("from") {
+                Some(toml::Value::String(name)) => {
+                    let mut base = self.entry(name, &format!("{at}: from"))?.clone();
+                    for (k, v) in t.iter().filter(|(k, _)| k.as_str() != "from") {
+                        base.insert(k.clone(), v.clone());
+                    }
+                    base
+                }
+                Some(other) => {
+                    return Err(Error::scenario(
+                        format!("{at}: from"),
+                        format!("must name a catalogue entry, got {other}"),
+                    ));
+                }
+                None => t.clone(),
+            },
+            other => {
+                return Err(Error::scenario(
+                    at,
+                    format!(
+                        "must be a table of actuator keys or the name of a catalogue entry, got {other}"
+                    ),
+                ));
+            }
+        };
+        if !table.contains_key("ratio") {
+            match joint.reduction {
+                Some(r) => {
+                    table.insert("ratio".into(), toml::Value::Float(r.abs()));
+                }
+                None => {
+                    return Err(Error::scenario(
+                        at,
+                        format!(
+                            "gives no ratio: give ratio, or a <transmission> with a <mechanicalReduction> for joint \"{}\" in the URDF",
+                            joint.name
+                        ),
+                    ));
+                }
+            }
+        }
+        if !table.contains_key("joint_friction") && joint.friction > 0.0 {
+            table.insert("joint_friction".into(), toml::Value::Float(joint.friction));
+        }
+        let a: Actuator = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                Error::scenario(at, e.to_string().trim_end().to_string())
+            })?;
+        a.validate(at)?;
+        Ok(a)
     }
 }

@@ -236,6 +236,7 @@ fn warning_kind(k: WarningKind) -> &'static str {
         WarningKind::RepairedInertia => "inertia repaired",
         WarningKind::MasslessInertia => "massless link with an inertia",
         WarningKind::IgnoredMimic => "mimic ignored",
+        WarningKind::IgnoredTransmission => "transmission ignored",
         WarningKind::EmptyTexture => "empty texture ignored",
         WarningKind::SkippedElement => "elements skipped",
     }

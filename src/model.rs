@@ -143,6 +143,12 @@ pub struct Joint {
     pub limit: Option<JointLimit>,
     /// Viscous damping from `<dynamics damping=...>` (N·m·s/rad or N·s/m).
     pub damping: f64,
+    /// Coulomb friction from `<dynamics friction=...>` (N·m for revolute and continuous
+    /// joints, N for prismatic ones); 0 if absent.
+    pub friction: f64,
+    /// The mechanical reduction N of a ROS `SimpleTransmission` naming this joint, if the URDF
+    /// has one: motor turns per joint turn; the sign gives the motor's direction.
+    pub reduction: Option<f64>,
     /// The `<mimic>` element, where one is given.
     pub mimic: Option<Mimic>,
 }
@@ -208,7 +214,8 @@ pub struct Model {
     /// The URDF text the model was built from.
     pub urdf: String,
     /// What the loader accepted but a user should know: empty textures, then links' inertias,
-    /// then joints' mimics, then the skipped elements (the least of them).
+    /// then joints' mimics, then the transmissions left out, then the skipped elements (the
+    /// least of them).
     pub warnings: Vec<Warning>,
 }
 
@@ -425,10 +432,14 @@ impl Model {
             );
             immobile[c] = immobile[p] && uj.joint_type == urdf_rs::JointType::Fixed;
         }
-        let (skipped, mut warnings): (Vec<Warning>, Vec<Warning>) = prepared
-            .warnings
-            .into_iter()
-            .partition(|w| w.kind == WarningKind::SkippedElement);
+        // The transmissions left out and the skipped elements come last, in the pass's order.
+        let (skipped, mut warnings): (Vec<Warning>, Vec<Warning>) =
+            prepared.warnings.into_iter().partition(|w| {
+                matches!(
+                    w.kind,
+                    WarningKind::IgnoredTransmission | WarningKind::SkippedElement
+                )
+            });
         let line_of = |name: &str| prepared.link_lines.get(name).copied();
         Self::apply_inertia_policy(
             src,
@@ -443,13 +454,15 @@ impl Model {
         let mut joints = Vec::with_capacity(joint_order.len());
         for (n, &j) in joint_order.iter().enumerate() {
             let uj = &robot.joints[j];
-            let joint = Self::build_joint(
+            let mut joint = Self::build_joint(
                 uj,
                 new_index[link_by_name[uj.parent.link.as_str()]],
                 new_index[link_by_name[uj.child.link.as_str()]],
                 robot.version.as_deref(),
                 src,
             )?;
+            // urdf-rs does not read transmissions; the structural pass did.
+            joint.reduction = prepared.reductions.get(&uj.name).copied();
             debug_assert_eq!(joint.child, n + 1);
             links[joint.parent].child_joints.push(n);
             links[joint.child].parent_joint = Some(n);
@@ -905,6 +918,14 @@ impl Model {
                 format!("<dynamics damping> {damping} must be finite and non-negative"),
             ));
         }
+        let friction = uj.dynamics.as_ref().map(|d| d.friction).unwrap_or(0.0);
+        if !friction.is_finite() || friction < 0.0 {
+            return Err(Error::model(
+                src,
+                el,
+                format!("<dynamics friction> {friction} must be finite and non-negative"),
+            ));
+        }
         Ok(Joint {
             name: uj.name.clone(),
             kind,
@@ -914,6 +935,8 @@ impl Model {
             axis,
             limit,
             damping,
+            friction,
+            reduction: None,
             mimic: None,
         })
     }

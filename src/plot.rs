@@ -365,12 +365,32 @@ fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>
         .iter()
         .fold(0.0f64, |x, w| x.max(w.abs()))
         .max(a.no_load_speed.unwrap_or(0.0))
-        .max(a.max_speed.unwrap_or(0.0));
+        .max(a.max_speed.unwrap_or(0.0))
+        .max(
+            a.envelope_points
+                .as_ref()
+                .map_or(0.0, |p| p[p.len() - 1][0]),
+        );
     let w_max = if w_max > 0.0 { w_max } else { 1.0 };
     let mut envelope_x = Vec::new();
     let mut upper = Vec::new();
     let mut lower = Vec::new();
-    if let Some(peak) = a.peak_torque {
+    if let Some(pts) = &a.envelope_points {
+        // The table's points, mirrored to negative speeds, closed at its last speed.
+        let last = pts[pts.len() - 1][0];
+        let mut side: Vec<[f64; 2]> = pts.clone();
+        side.push([last, 0.0]);
+        for p in side.iter().rev() {
+            envelope_x.push(-p[0]);
+            upper.push(p[1]);
+            lower.push(-p[1]);
+        }
+        for p in side.iter() {
+            envelope_x.push(p[0]);
+            upper.push(p[1]);
+            lower.push(-p[1]);
+        }
+    } else if let Some(peak) = a.peak_torque {
         let w0 = a.no_load_speed.unwrap_or(f64::INFINITY).min(w_max);
         for k in 0..=40 {
             let w = -w0 + 2.0 * w0 * k as f64 / 40.0;

@@ -382,9 +382,7 @@ pub fn simulate_with(
                     p.constraint[j][k].push(cf[k]);
                     p.constraint[j][k + 3].push(ct[k]);
                 }
-                if let Some(m) = p.motor[j].as_mut() {
-                    let s = &r.joints[j];
-                    let mp = m.actuator.motor(w.actuation, s.velocity, s.acceleration);
+                if let (Some(m), Some(Some(mp))) = (p.motor[j].as_mut(), r.motors.get(j)) {
                     m.speed.push(mp.speed);
                     m.torque.push(mp.torque);
                 }

@@ -121,7 +121,9 @@ pub struct Scenario {
     /// What a prescribed motion outside the joint limits does.
     pub limit_policy: LimitPolicy,
     /// Per joint, its gearbox and motor where the scenario gives one (motor-side numbers in the
-    /// sizing report; see [`crate::actuator`]).
+    /// sizing report; see [`crate::actuator`]). On a free joint ([`Drive::Effort`]) with an
+    /// actuator, the drive's effort is the motor's torque, and the actuator's reflected inertia
+    /// and friction act in the dynamics.
     pub actuators: Vec<Option<crate::actuator::Actuator>>,
 }
 

@@ -59,8 +59,10 @@ enum Component {
 struct JointSpec {
     /// An expression of t, or a number (a joint held at that position).
     motion: Option<Component>,
-    /// The joint's gearbox and motor.
-    actuator: Option<crate::actuator::Actuator>,
+    /// The joint's gearbox and motor: a table, or a catalogue entry's name.
+    actuator: Option<toml::Value>,
+    /// With an actuator on a free joint: the motor's torque (N·m), a number or an expression.
+    motor_torque: Option<Component>,
     table: Option<String>,
     column: Option<String>,
     effort: Option<Component>,
@@ -119,6 +121,8 @@ struct FileSpec {
     loads: Vec<LoadSpec>,
     log: Option<LogSpec>,
     package_paths: Option<Vec<PathBuf>>,
+    /// The actuator catalogue: a file's path, or a table of entries.
+    actuators: Option<toml::Value>,
 }
 
 /// A scenario file, read: the model, the scenario, and the run settings it carries.
@@ -131,6 +135,11 @@ pub struct ScenarioFile {
     pub log: LogSpec,
     /// Folders for `package://` meshes, resolved against the scenario file's folder.
     pub package_paths: Vec<PathBuf>,
+    /// The actuator catalogue the file gives (empty without one).
+    pub catalogue: crate::actuator::Catalogue,
+    /// Per joint: its `actuator` value as written (an entry's name or a table), for a sweep
+    /// that changes the entry ([`ScenarioFile::actuator_from`]).
+    pub actuator_specs: Vec<Option<toml::Value>>,
 }
 
 /// Where the robot's URDF comes from when reading a scenario.
@@ -324,6 +333,36 @@ impl ScenarioFile {
                 ));
             }
         };
+        let catalogue = match &spec.actuators {
+            None => crate::actuator::Catalogue::default(),
+            Some(toml::Value::String(path)) => {
+                let full = resolve(Path::new(path));
+                let text = std::fs::read_to_string(&full).map_err(|source| {
+                    missing(
+                        Error::Io {
+                            path: full.clone(),
+                            source,
+                        },
+                        name,
+                        "actuators",
+                        path,
+                    )
+                })?;
+                crate::actuator::Catalogue::parse(&text, &full.display().to_string())?
+            }
+            Some(toml::Value::Table(t)) => {
+                crate::actuator::Catalogue::from_table(t.clone(), &format!("{name}: [actuators]"))?
+            }
+            Some(other) => {
+                return Err(Error::scenario(
+                    ctx("actuators"),
+                    format!(
+                        "must be a catalogue file's path or [actuators.NAME] tables, got {other}"
+                    ),
+                ));
+            }
+        };
+        let mut actuator_specs = vec![None; model.joints.len()];
         for (jname, js) in &spec.joints {
             let c = ctx(&format!("[joints.{jname}]"));
             let j = model.require_joint(jname, &c)?;
@@ -344,13 +383,16 @@ impl ScenarioFile {
                 js.motion.is_some(),
                 js.table.is_some(),
                 js.effort.is_some(),
+                js.motor_torque.is_some(),
                 js.passive.unwrap_or(false),
             ];
             let n = kinds.iter().filter(|k| **k).count();
             if n != 1 {
                 return Err(Error::scenario(
                     c,
-                    format!("needs exactly one of motion, table, effort, passive = true (got {n})"),
+                    format!(
+                        "needs exactly one of motion, table, effort, motor_torque, passive = true (got {n})"
+                    ),
                 ));
             }
             if js.column.is_some() && js.table.is_none() {
@@ -386,9 +428,16 @@ impl ScenarioFile {
                 }
                 Drive::Prescribed(TimeFunction::from_table(table))
             } else {
-                let effort = match &js.effort {
-                    Some(e) => component(e, &format!("{c} effort"))?,
-                    None => TimeFunction::constant(0.0),
+                if js.actuator.is_some() && js.effort.is_some() {
+                    return Err(Error::scenario(
+                        c,
+                        "has an actuator, so its motor drives it: give motor_torque (N*m at the motor) instead of effort, or passive = true for an unpowered motor",
+                    ));
+                }
+                let effort = match (&js.effort, &js.motor_torque) {
+                    (Some(e), _) => component(e, &format!("{c} effort"))?,
+                    (None, Some(m)) => component(m, &format!("{c} motor_torque"))?,
+                    (None, None) => TimeFunction::constant(0.0),
                 };
                 Drive::Effort {
                     effort,
@@ -396,16 +445,20 @@ impl ScenarioFile {
                     v0: js.v0.unwrap_or(0.0),
                 }
             };
+            if js.motor_torque.is_some() && (js.actuator.is_none() || prescribed) {
+                return Err(Error::scenario(
+                    c,
+                    if prescribed {
+                        "motor_torque drives a free joint; a prescribed joint's motor torque is computed from its motion"
+                    } else {
+                        "motor_torque needs an actuator ([joints.NAME.actuator]); without one, give effort"
+                    },
+                ));
+            }
             if let Some(a) = &js.actuator {
                 let at = format!("{c} actuator");
-                a.validate(&at)?;
-                if !matches!(drive, Drive::Prescribed(_)) {
-                    return Err(Error::scenario(
-                        at,
-                        "is only for a prescribed joint so far: on a free joint the rotor's reflected inertia and the friction would change the motion, which the dynamics do not include yet",
-                    ));
-                }
-                s.actuators[j] = Some(a.clone());
+                s.actuators[j] = Some(catalogue.resolve(a, joint, &at)?);
+                actuator_specs[j] = Some(a.clone());
             }
             s.drives[j] = drive;
         }
@@ -492,6 +545,25 @@ impl ScenarioFile {
                 .iter()
                 .map(|p| resolve(p))
                 .collect(),
+            catalogue,
+            actuator_specs,
         })
+    }
+
+    /// Joint `joint`'s actuator with the catalogue entry `entry` in place of the one its
+    /// `actuator` names (or as the base of its table, whose own keys still override it).
+    pub fn actuator_from(
+        &self,
+        joint: usize,
+        entry: &str,
+        at: &str,
+    ) -> Result<crate::actuator::Actuator> {
+        let mut t = match self.actuator_specs.get(joint).cloned().flatten() {
+            Some(toml::Value::Table(t)) => t,
+            _ => toml::Table::new(),
+        };
+        t.insert("from".into(), toml::Value::String(entry.to_string()));
+        self.catalogue
+            .resolve(&toml::Value::Table(t), &self.model.joints[joint], at)
     }
 }

@@ -128,6 +128,15 @@ pub struct StepResult {
     /// Per joint in model order: for a prescribed joint, its law's (q, q̇, q̈) at this instant,
     /// evaluated once for the step and shared with the references; `None` otherwise.
     pub laws: Vec<Option<[f64; 3]>>,
+    /// Per joint in model order: its motor's side, for a joint with an actuator (see
+    /// [`crate::actuator`]); `None` otherwise, and for a prescribed joint while extraction is
+    /// off (its motor torque needs the joint's effort).
+    pub motors: Vec<Option<crate::actuator::MotorPoint>>,
+    /// Per joint in model order: the Coulomb friction's generalized force on a free joint with
+    /// an actuator over the step from this instant (N·m or N, along the axis, on the child;
+    /// part of the wrench's `actuation`, which is what the drive train passes to the child);
+    /// zero elsewhere.
+    pub friction: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -189,6 +198,8 @@ pub struct Simulation {
     stops: Stops,
     /// Per joint: the stop's generalized force over the step just taken (N·m or N).
     stop_force: Vec<f64>,
+    /// The Coulomb friction of the free joints' actuators.
+    friction: Friction,
     /// Warnings known when the world is built.
     notes: Vec<String>,
     /// The instants t_k (see [`crate::scenario::TimeGrid`]).
@@ -310,11 +321,23 @@ impl Simulation {
                 });
             }
             // rapier's own default damping (0.1 on angular dofs) is replaced by the URDF's.
+            // An actuator on a free joint adds its motor's viscous friction, reflected, to the
+            // damping and its rotor's and gearbox's reflected inertia to the mass matrix.
             let damping = mb.damping_mut();
             damping.fill(0.0);
             for (j, joint) in model.joints.iter().enumerate() {
                 if let (Some(d), Drive::Effort { .. }) = (dof[j], &scenario.drives[j]) {
-                    damping[d] = joint.damping;
+                    damping[d] = joint.damping
+                        + scenario.actuators[j]
+                            .as_ref()
+                            .map_or(0.0, |a| a.joint_viscous());
+                }
+            }
+            let armature = mb.armature_mut();
+            armature.fill(0.0);
+            for (j, a) in scenario.actuators.iter().enumerate() {
+                if let (Some(d), Drive::Effort { .. }, Some(a)) = (dof[j], &scenario.drives[j], a) {
+                    armature[d] = a.armature();
                 }
             }
         }
@@ -369,12 +392,14 @@ impl Simulation {
             limit_excursions: Vec::new(),
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
+            friction: Friction::default(),
             notes: Vec::new(),
             grid: crate::scenario::TimeGrid::new(scenario.dt),
             last: scenario.num_steps(),
             scenario,
         };
         sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
+        sim.friction = Friction::new(&sim.model, &sim.scenario, &sim.dof);
         for st in sim.stops.stops.iter().filter(|st| st.lower == st.upper) {
             sim.notes.push(format!(
                 "joint \"{}\" is free, but its <limit> range is [{}, {}], so its stops hold it still (a <limit> without lower and upper means [0, 0] before URDF 1.2)",
@@ -635,9 +660,18 @@ impl Simulation {
                 }
             }
         }
+        self.result.motors.clear();
+        self.result.motors.resize(nj, None);
+        self.result.friction.clear();
+        self.result.friction.resize(nj, 0.0);
         for (j, d) in self.scenario.drives.iter().enumerate() {
             if let Drive::Effort { effort, .. } = d {
-                let tau = effort.value(t)?;
+                let mut tau = effort.value(t)?;
+                // With an actuator, the effort is the motor's torque, through the gearbox.
+                if let Some(a) = &self.scenario.actuators[j] {
+                    self.result.motors[j] = Some(a.driven(tau, self.qd[j]));
+                    tau = a.joint_torque(tau, self.qd[j]);
+                }
                 let joint = &self.model.joints[j];
                 let pose = &self.curr.poses[joint.child];
                 let axis = pose.rotation * joint.axis;
@@ -716,6 +750,13 @@ impl Simulation {
                 .multibody_joints
                 .get_multibody_mut(self.multibody)
                 .expect("multibody");
+            self.friction
+                .apply(mb, &self.bodies, dt, &mut self.result.friction)
+                .map_err(|message| Error::Diverged {
+                    step: n,
+                    time: t,
+                    message,
+                })?;
             self.stops
                 .enforce(mb, &self.bodies, dt, &mut self.stop_force)
                 .map_err(|message| Error::Diverged {
@@ -723,7 +764,7 @@ impl Simulation {
                     time: t,
                     message,
                 })?;
-            if self.stops.moved {
+            if self.stops.moved || self.friction.moved {
                 mb.update_rigid_bodies(&mut self.bodies, true);
             }
         }
@@ -778,6 +819,13 @@ impl Simulation {
             for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {
                 w.actuation -= s;
                 w.limit = *s;
+            }
+            // A prescribed joint's motor supplies its effort.
+            for (j, a) in self.scenario.actuators.iter().enumerate() {
+                if let (Some(a), Drive::Prescribed(_)) = (a, &self.scenario.drives[j]) {
+                    let (w, s) = (&self.result.wrenches[j], &self.result.joints[j]);
+                    self.result.motors[j] = Some(a.motor(w.actuation, s.velocity, s.acceleration));
+                }
             }
         }
         // An impact at a stop: the impulses every joint passed (the Newton–Euler pass on the
@@ -1251,6 +1299,169 @@ impl Stops {
         }
         mb.apply_displacements(&self.dq);
         mb.forward_kinematics(bodies, false);
+        self.moved = true;
+        Ok(())
+    }
+}
+
+/// The most Gauss–Seidel passes a step's friction solve may take (one is exact for a single
+/// joint without couplings).
+const FRICTION_PASSES: usize = 200;
+
+/// The Coulomb friction of the free joints with an actuator (see [`Friction::apply`]).
+#[derive(Clone, Debug, Default)]
+struct Friction {
+    /// (joint, dof, friction force F in N·m or N).
+    dofs: Vec<(usize, usize, f64)>,
+    /// The DoF couplings (leader dof, follower dof, multiplier) the impulses must keep.
+    couplings: Vec<(usize, usize, f64)>,
+    /// Whether the last `apply` changed the multibody's state.
+    moved: bool,
+    responses: Vec<nalgebra::DVector<f64>>,
+    v_star: Vec<f64>,
+    lambda: Vec<f64>,
+    dv: Vec<f64>,
+}
+
+impl Friction {
+    fn new(model: &Model, scenario: &Scenario, dof: &[Option<usize>]) -> Friction {
+        let mut f = Friction::default();
+        for (j, a) in scenario.actuators.iter().enumerate() {
+            if let (Drive::Effort { .. }, Some(k), Some(a)) = (&scenario.drives[j], dof[j], a) {
+                let c = a.joint_coulomb();
+                if c > 0.0 {
+                    f.dofs.push((j, k, c));
+                }
+            }
+        }
+        if !f.dofs.is_empty() {
+            for (j, m) in free_mimics(model, scenario) {
+                if let (Some(kl), Some(kf)) = (dof[m.leader], dof[j]) {
+                    f.couplings.push((kl, kf, m.multiplier));
+                }
+            }
+        }
+        f
+    }
+
+    /// Row `r` (a friction dof, then the couplings `e_f − m e_l`) applied to `x`.
+    fn dot(&self, r: usize, x: &[f64]) -> f64 {
+        if r < self.dofs.len() {
+            x[self.dofs[r].1]
+        } else {
+            let (kl, kf, m) = self.couplings[r - self.dofs.len()];
+            x[kf] - m * x[kl]
+        }
+    }
+
+    /// The friction impulse of the step rapier just took: a velocity-level (Moreau) time
+    /// stepping of Coulomb's law.
+    ///
+    /// rapier's step, without the friction, left the velocities `v*` and the positions
+    /// `q* = q + dt·v*`. Each friction dof i takes a generalized impulse λ_i with
+    /// |λ_i| ≤ F_i dt, the couplings' rows theirs without a bound, so that the new velocities
+    /// `v = v* + A⁻¹ Rᵀ λ` (A rapier's augmented mass of the step: the mass matrix with the
+    /// armature and dt times the damping) satisfy Coulomb's law: where the bound holds the joint
+    /// its velocity is exactly zero (it sticks), elsewhere λ_i = −F_i dt sign(v_i) (it slips),
+    /// and the couplings keep their velocities. λ is found by projected Gauss–Seidel on
+    /// `R A⁻¹ Rᵀ`, exact in one pass for one joint. The positions move by `dt·Δv`, which is the
+    /// step rapier would have taken with the impulse in it, and `λ_i / dt` is the friction's
+    /// generalized force over the step, `force[j]`. A joint that the friction would reverse
+    /// within a step stops on it instead, so a joint at rest under a load the friction holds
+    /// stays exactly at rest, without chatter.
+    fn apply(
+        &mut self,
+        mb: &mut Multibody,
+        bodies: &RigidBodySet,
+        dt: f64,
+        force: &mut [f64],
+    ) -> std::result::Result<(), String> {
+        force.fill(0.0);
+        self.moved = false;
+        if self.dofs.is_empty() {
+            return Ok(());
+        }
+        let n = mb.ndofs();
+        let (nf, nr) = (self.dofs.len(), self.dofs.len() + self.couplings.len());
+        self.v_star.clear();
+        self.v_star.extend(mb.generalized_velocity().iter());
+        // A⁻¹ Rᵀ, one column per row.
+        self.responses
+            .resize_with(nr, || nalgebra::DVector::zeros(n));
+        for r in 0..nr {
+            let mut resp = std::mem::take(&mut self.responses[r]);
+            resp.resize_vertically_mut(n, 0.0);
+            resp.fill(0.0);
+            if r < nf {
+                resp[self.dofs[r].1] = 1.0;
+            } else {
+                let (kl, kf, m) = self.couplings[r - nf];
+                resp[kf] += 1.0;
+                resp[kl] -= m;
+            }
+            mb.solve_augmented_mass(&mut resp);
+            self.responses[r] = resp;
+        }
+        let d = nalgebra::DMatrix::<f64>::from_fn(nr, nr, |a, c| {
+            self.dot(a, self.responses[c].as_slice())
+        });
+        let b: Vec<f64> = (0..nf).map(|a| self.v_star[self.dofs[a].1]).collect();
+        self.lambda.clear();
+        self.lambda.resize(nr, 0.0);
+        let scale = self
+            .dofs
+            .iter()
+            .map(|&(_, _, c)| c * dt)
+            .fold(0.0, f64::max);
+        for _ in 0..FRICTION_PASSES {
+            let mut change = 0.0f64;
+            for a in 0..nr {
+                if d[(a, a)] <= 0.0 {
+                    continue;
+                }
+                let mut va = if a < nf { b[a] } else { 0.0 };
+                for c in 0..nr {
+                    va += d[(a, c)] * self.lambda[c];
+                }
+                let mut x = self.lambda[a] - va / d[(a, a)];
+                if a < nf {
+                    let bound = self.dofs[a].2 * dt;
+                    x = x.clamp(-bound, bound);
+                }
+                change = change.max((x - self.lambda[a]).abs());
+                self.lambda[a] = x;
+            }
+            if change <= 1e-15 * scale || (nr == 1) {
+                break;
+            }
+        }
+        if self.lambda[..nf].iter().all(|l| *l == 0.0) {
+            return Ok(());
+        }
+        if self.lambda.iter().any(|l| !l.is_finite()) {
+            return Err("the joint friction's impulses became non-finite".into());
+        }
+        self.dv.clear();
+        self.dv.resize(n, 0.0);
+        for (r, resp) in self.responses.iter().enumerate().take(nr) {
+            for k in 0..n {
+                self.dv[k] += self.lambda[r] * resp[k];
+            }
+        }
+        {
+            let mut v = mb.generalized_velocity_mut();
+            for k in 0..n {
+                v[k] = self.v_star[k] + self.dv[k];
+            }
+        }
+        for x in self.dv.iter_mut() {
+            *x *= dt;
+        }
+        mb.apply_displacements(&self.dv);
+        mb.forward_kinematics(bodies, false);
+        for (a, &(j, _, _)) in self.dofs.iter().enumerate() {
+            force[j] = self.lambda[a] / dt;
+        }
         self.moved = true;
         Ok(())
     }

@@ -117,7 +117,8 @@ pub struct ActuatorSizing {
     /// When the envelope's smallest margin occurred (s).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub envelope_time: Option<f64>,
-    /// The peak joint effort (the gearbox's output) against `gear_peak_torque`.
+    /// The peak gearbox output torque (the joint effort plus the joint-side friction the drive
+    /// overcomes) against `gear_peak_torque`.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub gear_peak: Option<LimitCheck>,
     /// The RMS joint effort against `gear_rated_torque`.
@@ -485,19 +486,17 @@ struct MotorAcc {
     sq: f64,
     copper: f64,
     energy: f64,
+    /// The gearbox's output torque: its peak and ∫ τ_out² dt.
+    peak_output: Peak,
+    sq_output: f64,
     /// Smallest envelope margin: (margin, envelope torque, |τ_m|, t).
     envelope: Option<(f64, f64, f64, f64)>,
-    /// Previous sample: (t, τ_m², I² R, |τ_m ω|).
-    prev: Option<(f64, f64, f64, f64)>,
+    /// Previous sample: (t, τ_m², I² R, |τ_m ω|, τ_out²).
+    prev: Option<(f64, f64, f64, f64, f64)>,
 }
 
 /// A motor's numbers over the run and their verdicts.
-fn actuator_sizing(
-    act: &crate::actuator::Actuator,
-    m: &MotorAcc,
-    joint: &Acc,
-    duration: f64,
-) -> ActuatorSizing {
+fn actuator_sizing(act: &crate::actuator::Actuator, m: &MotorAcc, duration: f64) -> ActuatorSizing {
     let rms = |sq: f64, peak: f64| {
         if duration > 0.0 {
             (sq / duration).sqrt()
@@ -506,7 +505,7 @@ fn actuator_sizing(
         }
     };
     let rms_torque = rms(m.sq, m.peak_torque.value);
-    let rms_effort = rms(joint.sq, joint.peak_effort.value);
+    let rms_output = rms(m.sq_output, m.peak_output.value);
     let check = |limit: Option<f64>, peak: f64| limit.and_then(|l| LimitCheck::new(l, peak));
     ActuatorSizing {
         ratio: act.ratio,
@@ -526,8 +525,8 @@ fn actuator_sizing(
             pass: margin >= 0.0,
         }),
         envelope_time: m.envelope.map(|e| e.3),
-        gear_peak: check(act.gear_peak_torque, joint.peak_effort.value),
-        gear_rms: check(act.gear_rated_torque, rms_effort),
+        gear_peak: check(act.gear_peak_torque, m.peak_output.value),
+        gear_rms: check(act.gear_rated_torque, rms_output),
         gear_speed: check(act.max_input_speed, m.peak_speed.value),
     }
 }
@@ -617,39 +616,36 @@ impl SizingTracker {
                 };
             }
             a.prev = Some((t, e2, pa, p, stop));
-            if let (Some(act), Some(m)) = (&self.actuators[j], a.motor.as_mut()) {
-                let s = &r.joints[j];
-                let mp = act.motor(e, s.velocity, s.acceleration);
+            if let (Some(act), Some(m), Some(Some(mp))) =
+                (&self.actuators[j], a.motor.as_mut(), r.motors.get(j))
+            {
                 m.peak_torque.record(mp.torque.abs(), t);
                 m.peak_speed.record(mp.speed.abs(), t);
+                m.peak_output.record(mp.output.abs(), t);
                 if let Some(i) = mp.current {
                     m.peak_current.record(i.abs(), t);
                 }
-                if let Some(env) = act.envelope(mp.speed) {
-                    let tq = mp.torque.abs();
-                    let margin = if env > 0.0 {
-                        (env - tq) / env
-                    } else if tq == 0.0 {
-                        0.0
-                    } else {
-                        f64::NEG_INFINITY
-                    };
-                    if m.envelope.is_none_or(|(w, ..)| margin < w) {
-                        m.envelope = Some((margin, env, tq, t));
-                    }
+                if let (Some(margin), Some(env)) = (
+                    act.envelope_margin(mp.speed, mp.torque),
+                    act.envelope(mp.speed),
+                ) && m.envelope.is_none_or(|(w, ..)| margin < w)
+                {
+                    m.envelope = Some((margin, env, mp.torque.abs(), t));
                 }
-                let (t2, cu, pw) = (
+                let (t2, cu, pw, o2) = (
                     mp.torque * mp.torque,
                     mp.copper_loss.unwrap_or(0.0),
                     mp.power.abs(),
+                    mp.output * mp.output,
                 );
-                if let Some((tp, t2p, cup, pwp)) = m.prev {
+                if let Some((tp, t2p, cup, pwp, o2p)) = m.prev {
                     let h = 0.5 * (t - tp);
                     m.sq += h * (t2 + t2p);
                     m.copper += h * (cu + cup);
                     m.energy += h * (pw + pwp);
+                    m.sq_output += h * (o2 + o2p);
                 }
-                m.prev = Some((t, t2, cu, pw));
+                m.prev = Some((t, t2, cu, pw, o2));
             }
         }
     }
@@ -704,7 +700,7 @@ impl SizingTracker {
                     actuator: act
                         .as_ref()
                         .zip(a.motor.as_ref())
-                        .map(|(act, m)| actuator_sizing(act, m, a, duration)),
+                        .map(|(act, m)| actuator_sizing(act, m, duration)),
                 }
             })
             .collect();

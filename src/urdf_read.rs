@@ -1,6 +1,6 @@
 //! The first pass over URDF text, with a streaming XML reader (xml-rs), before urdf-rs parses it.
 //!
-//! It does three things:
+//! It does four things:
 //! - **finds what urdf-rs reports without a position or an element** (a badly nested tag, a
 //!   missing `<child>`, a number that is not a number, a missing required attribute, a second
 //!   `<robot>`), and says where;
@@ -9,7 +9,10 @@
 //! - **hands urdf-rs a canonical copy of the robot**: only URDF's own elements and attributes,
 //!   without namespaces, text, comments or the deviations urdfdom accepts but urdf-rs refuses
 //!   (an empty `<texture/>`). What it leaves out, it reports as a [`Warning`]. So urdf-rs only
-//!   ever reads text of URDF's shape, written by this module.
+//!   ever reads text of URDF's shape, written by this module;
+//! - **reads the robot-level `<transmission>` elements** (which urdf-rs does not): a simple
+//!   transmission's `<mechanicalReduction>` becomes its joint's reduction, and any other
+//!   transmission is left out with a warning.
 
 use crate::error::{Error, Result};
 use crate::warnings::{Warning, WarningKind};
@@ -25,6 +28,8 @@ pub(crate) struct Prepared {
     /// The line of each `<link>` and `<joint>`, by name.
     pub link_lines: HashMap<String, u64>,
     pub joint_lines: HashMap<String, u64>,
+    /// The mechanical reduction of each joint a simple `<transmission>` names, by joint name.
+    pub reductions: HashMap<String, f64>,
     /// What was left out, and why.
     pub warnings: Vec<Warning>,
 }
@@ -36,6 +41,8 @@ struct Node {
     prefix: Option<String>,
     attrs: Vec<(String, String)>,
     children: Vec<Node>,
+    /// The element's own character data (text and CDATA, not its children's), trimmed.
+    text: String,
     line: u64,
 }
 
@@ -45,6 +52,13 @@ impl Node {
             .iter()
             .find(|(n, _)| n == k)
             .map(|(_, v)| v.as_str())
+    }
+
+    /// The children with this tag and no namespace prefix.
+    fn children_named<'a>(&'a self, tag: &'a str) -> impl Iterator<Item = &'a Node> + 'a {
+        self.children
+            .iter()
+            .filter(move |c| c.prefix.is_none() && c.tag == tag)
     }
 
     fn qualified(&self) -> String {
@@ -200,11 +214,21 @@ fn read_tree(text: &str, src: &str) -> Result<Node> {
                         .map(|a| (a.name.local_name, a.value))
                         .collect(),
                     children: Vec::new(),
+                    text: String::new(),
                     line,
                 });
             }
+            Ok(XmlEvent::Characters(s) | XmlEvent::CData(s)) => {
+                if let Some(open) = stack.last_mut() {
+                    open.text.push_str(&s);
+                }
+            }
             Ok(XmlEvent::EndElement { .. }) => {
-                let done = stack.pop().expect("xml-rs pairs every end with a start");
+                let mut done = stack.pop().expect("xml-rs pairs every end with a start");
+                let trimmed = done.text.trim();
+                if trimmed.len() != done.text.len() {
+                    done.text = trimmed.to_string();
+                }
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(done),
                     None => root = Some(done),
@@ -437,6 +461,10 @@ impl Pass<'_> {
         let allowed = children_of(tag);
         let mut kept: Vec<&Node> = Vec::new();
         for c in &node.children {
+            // The robot's transmissions are read after the pass (see `transmissions`).
+            if depth == 0 && c.prefix.is_none() && c.tag == "transmission" {
+                continue;
+            }
             if c.prefix.is_none() && allowed.contains(&c.tag.as_str()) {
                 // urdf-rs refuses a <texture> without a filename; urdfdom ignores it.
                 if c.tag == "texture" && c.attr("filename").is_none() {
@@ -485,6 +513,148 @@ impl Pass<'_> {
     }
 }
 
+/// A transmission, as messages name it.
+fn transmission_label(t: &Node) -> String {
+    match t.attr("name").filter(|n| !n.is_empty()) {
+        Some(n) => format!("transmission \"{n}\" (line {})", t.line),
+        None => format!("<transmission> at line {}", t.line),
+    }
+}
+
+impl Pass<'_> {
+    /// A transmission left out, with the reason.
+    fn ignore_transmission(&mut self, t: &Node, line: u64, why: String) {
+        self.warnings.push(Warning {
+            kind: WarningKind::IgnoredTransmission,
+            source: self.src.to_string(),
+            element: transmission_label(t),
+            line: Some(line),
+            message: format!("{why}; ignored (the transmission gives no joint a reduction)"),
+        });
+    }
+
+    /// Reads the robot's `<transmission>` elements, once every joint's name is known.
+    ///
+    /// Two forms are read: ROS 1's `transmission_interface`, whose type is a `<type>` element
+    /// and whose `<mechanicalReduction>` sits in the `<actuator>` (or in the `<joint>`, or in
+    /// the transmission itself), and the older pr2 form, whose type is an attribute and whose
+    /// `<mechanicalReduction>` sits in the transmission. A type whose last component is
+    /// `SimpleTransmission` (in any namespace) gives its joint a reduction; any other, and a
+    /// simple transmission without a reduction or naming a joint the robot does not have, is
+    /// left out with a warning: these are extension elements, which must not stop a file from
+    /// loading. A reduction that is not a finite non-zero number is an error, as are two
+    /// simple transmissions on one joint. (`<transmission>` inside `<ros2_control>` is skipped
+    /// with its parent.)
+    fn transmissions(&mut self, root: &Node) -> Result<HashMap<String, f64>> {
+        // By joint: the reduction and the transmission that gave it.
+        let mut found: HashMap<String, (f64, String)> = HashMap::new();
+        for t in root.children_named("transmission") {
+            let label = transmission_label(t);
+            let kind = t
+                .children_named("type")
+                .map(|c| c.text.as_str())
+                .find(|v| !v.is_empty())
+                .or_else(|| t.attr("type").map(str::trim).filter(|v| !v.is_empty()));
+            let Some(kind) = kind else {
+                self.ignore_transmission(t, t.line, "has no type".into());
+                continue;
+            };
+            let last = kind.rsplit(['/', ':']).next().unwrap_or(kind);
+            if last != "SimpleTransmission" {
+                self.ignore_transmission(
+                    t,
+                    t.line,
+                    format!(
+                        "type \"{kind}\" is not a SimpleTransmission, the only kind whose reduction kinetostat reads"
+                    ),
+                );
+                continue;
+            }
+            let joints: Vec<&Node> = t.children_named("joint").collect();
+            let [joint] = joints[..] else {
+                self.ignore_transmission(
+                    t,
+                    t.line,
+                    format!(
+                        "a SimpleTransmission names one <joint>; this one has {}",
+                        joints.len()
+                    ),
+                );
+                continue;
+            };
+            // Every <mechanicalReduction> it has: its own, its joint's, its actuators'.
+            let mut values: Vec<(f64, &Node)> = Vec::new();
+            let places = std::iter::once(t)
+                .chain(std::iter::once(joint))
+                .chain(t.children_named("actuator"));
+            for place in places {
+                for r in place.children_named("mechanicalReduction") {
+                    let v = r.text.as_str();
+                    match v.parse::<f64>() {
+                        Ok(n) if n.is_finite() && n != 0.0 => values.push((n, r)),
+                        _ => {
+                            return Err(Error::model(
+                                self.src,
+                                label,
+                                format!(
+                                    "<mechanicalReduction>{v}</mechanicalReduction> at line {}: the reduction must be a finite non-zero number",
+                                    r.line
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+            if let Some((b, rb)) = values.iter().find(|(v, _)| *v != values[0].0) {
+                let (a, ra) = values[0];
+                return Err(Error::model(
+                    self.src,
+                    label,
+                    format!(
+                        "has two different reductions, <mechanicalReduction>{a}</mechanicalReduction> at line {} and <mechanicalReduction>{b}</mechanicalReduction> at line {}; a SimpleTransmission has one",
+                        ra.line, rb.line
+                    ),
+                ));
+            }
+            let Some(&(reduction, _)) = values.first() else {
+                self.ignore_transmission(t, t.line, "has no <mechanicalReduction>".into());
+                continue;
+            };
+            let name = joint.attr("name").unwrap_or("");
+            if name.is_empty() {
+                self.ignore_transmission(
+                    t,
+                    joint.line,
+                    format!("its <joint> at line {} has no name", joint.line),
+                );
+                continue;
+            }
+            if !self.joint_lines.contains_key(name) {
+                self.ignore_transmission(
+                    t,
+                    joint.line,
+                    format!(
+                        "names joint \"{name}\" (line {}), which the robot does not have",
+                        joint.line
+                    ),
+                );
+                continue;
+            }
+            if let Some((_, first)) = found.get(name) {
+                return Err(Error::model(
+                    self.src,
+                    format!("joint \"{name}\" (line {})", self.joint_lines[name]),
+                    format!(
+                        "has two simple transmissions, {first} and {label}; a joint has one reduction"
+                    ),
+                ));
+            }
+            found.insert(name.to_string(), (reduction, label));
+        }
+        Ok(found.into_iter().map(|(j, (r, _))| (j, r)).collect())
+    }
+}
+
 /// Checks the structure of URDF text (`src` names it in messages) and makes the canonical copy
 /// urdf-rs reads.
 pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
@@ -503,6 +673,7 @@ pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
             .is_none_or(|v| v < (1, 2)),
     };
     pass.element(&root, &mut Vec::new())?;
+    let reductions = pass.transmissions(&root)?;
     // What was left out, naming where the first ones are; these warnings come after the
     // loader's other warnings, being the least of them. ROS's own extensions (simulator,
     // controller and sensor settings) share one warning; anything else gets one per tag.
@@ -564,6 +735,7 @@ pub(crate) fn prepare(text: &str, src: &str) -> Result<Prepared> {
         text: pass.out,
         link_lines: pass.link_lines,
         joint_lines: pass.joint_lines,
+        reductions,
         warnings: pass.warnings,
     })
 }

@@ -15,6 +15,9 @@ pub enum WarningKind {
     MasslessInertia,
     /// A `<mimic>` that cannot couple anything (on a fixed joint, or naming one), ignored.
     IgnoredMimic,
+    /// A `<transmission>` that gives no joint a reduction (not a simple one, without a
+    /// `<mechanicalReduction>`, or naming a joint the robot does not have), ignored.
+    IgnoredTransmission,
     /// A `<texture>` without a filename, ignored.
     EmptyTexture,
     /// Elements that are not URDF's (or not used), skipped.

@@ -323,3 +323,281 @@ fn a_gear_ratio_sweep_runs_each_ratio() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The torque allowed at speed |ω| by the unit table [[0, 1], [20, 0.9], [40, 0.5], [60, 0]]
+/// (linear between points), by hand.
+fn unit_table(w: f64) -> f64 {
+    let pts = [(0.0, 1.0), (20.0, 0.9), (40.0, 0.5), (60.0, 0.0)];
+    let w = w.abs();
+    for p in pts.windows(2) {
+        let ((w0, t0), (w1, t1)) = (p[0], p[1]);
+        if w <= w1 {
+            return t0 + (t1 - t0) * (w - w0) / (w1 - w0);
+        }
+    }
+    panic!("{w} beyond the table");
+}
+
+fn with_table(k: f64, points: &[(f64, f64)]) -> String {
+    let table: Vec<String> = points
+        .iter()
+        .map(|(w, t)| format!("[{w}, {}]", t * k))
+        .collect();
+    scenario(0.1, 400.0)
+        .replace("peak_torque = 0.1\n", "")
+        .replace(
+            "no_load_speed = 400\n",
+            &format!("envelope = [{}]\n", table.join(", ")),
+        )
+}
+
+/// A tabulated envelope: scaled so that the worst point needs exactly the table, ×1.001
+/// passes with margin 1 − 1/1.001 and ×0.999 fails with 1 − 1/0.999 (the peak motor speed,
+/// N·0.2π ≈ 31.4 rad/s, crosses the table's second segment).
+#[test]
+fn a_tabulated_envelope_passes_just_inside_and_fails_just_outside() {
+    let model = kinetostat::seed::model().unwrap();
+    let arm = SeedArm::from_model(&model, 9.81, Vector3::new(2.0, -3.0, 4.0)).unwrap();
+    let n = (T / DT).round() as usize;
+    let need = (0..=n)
+        .map(|k| {
+            let (tau, w, _, _) = by_hand(&arm, k as f64 / 10_000.0);
+            tau.abs() / unit_table(w)
+        })
+        .fold(0.0f64, f64::max);
+    let pts = [(0.0, 1.0), (20.0, 0.9), (40.0, 0.5), (60.0, 0.0)];
+    let inside = sizing(&with_table(need * 1.001, &pts)).envelope.unwrap();
+    assert!(inside.pass, "{inside:?}");
+    assert!(
+        (inside.margin - (1.0 - 1.0 / 1.001)).abs() < 1e-9,
+        "{inside:?}"
+    );
+    let outside = sizing(&with_table(need * 0.999, &pts)).envelope.unwrap();
+    assert!(!outside.pass, "{outside:?}");
+    assert!(
+        (outside.margin - (1.0 - 1.0 / 0.999)).abs() < 1e-9,
+        "{outside:?}"
+    );
+    // A table that ends below the run's peak motor speed (31.4 rad/s) fails there, whatever
+    // the torque it allows.
+    let short = sizing(&with_table(100.0, &[(0.0, 1.0), (20.0, 1.0)]))
+        .envelope
+        .unwrap();
+    assert!(
+        !short.pass && short.margin == f64::NEG_INFINITY,
+        "{short:?}"
+    );
+}
+
+/// A bad table is refused, naming the point.
+#[test]
+fn bad_envelope_tables_are_refused() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    for (table, want) in [
+        ("[[0, 1]]", "needs at least two [speed, torque] points"),
+        (
+            "[[0, 1], [10, 1], [5, 0]]",
+            "envelope point 3 = [5, 0] must have a larger speed",
+        ),
+        ("[[1, 1], [10, 0]]", "must start at speed 0"),
+        (
+            "[[0, 1], [10, -1]]",
+            "envelope point 2 = [10, -1] must be a non-negative",
+        ),
+    ] {
+        let text =
+            scenario(0.1, 400.0).replace("no_load_speed = 400\n", &format!("envelope = {table}\n"));
+        let e = ScenarioFile::parse(&text, "actuator.toml", Some(&dir), RobotSource::Files)
+            .err()
+            .unwrap_or_else(|| panic!("{table} accepted"))
+            .to_string();
+        assert!(e.contains(want), "{table}: {e}");
+    }
+}
+
+/// The actuator table of `scenario`, as a catalogue entry.
+fn entry_keys() -> String {
+    let s = scenario(0.1, 400.0);
+    let start =
+        s.find("[joints.joint_a.actuator]\n").unwrap() + "[joints.joint_a.actuator]\n".len();
+    let end = s.find("[joints.joint_b]").unwrap();
+    s[start..end].to_string()
+}
+
+/// A joint takes a catalogue entry by name (`actuator = "NAME"`) or as the base of its own
+/// table (`from = "NAME"`, its keys overriding the entry's): the same numbers as the table
+/// written inline, and the override's ratio where it gives one.
+#[test]
+fn catalogue_entries_give_the_same_actuator_as_the_inline_table() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-catalogue-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("motors.toml"),
+        format!("[gm50]\n{}\n[other]\nratio = 10\n", entry_keys()),
+    )
+    .unwrap();
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let inline = scenario(0.1, 400.0).replace(
+        "robot = \"three_member.urdf\"",
+        &format!("robot = {:?}", robots.join("three_member.urdf").display()),
+    );
+    let (head, tail) = inline.split_at(inline.find("[joints.joint_a.actuator]").unwrap());
+    let tail = &tail[tail.find("[joints.joint_b]").unwrap()..];
+    let parse = |text: &str| {
+        ScenarioFile::parse(text, "cat.toml", Some(&dir), RobotSource::Files)
+            .map(|f| f.scenario.actuators[1].clone().unwrap())
+    };
+    let by_table = parse(&inline).unwrap();
+    let by_name = parse(&format!(
+        "actuators = \"motors.toml\"\n{}actuator = \"gm50\"\n{tail}",
+        head.replace("[joints.joint_a]\n", "[joints.joint_a]\n")
+    ))
+    .unwrap();
+    assert_eq!(by_name, by_table);
+    let overridden = parse(&format!(
+        "actuators = \"motors.toml\"\n{head}[joints.joint_a.actuator]\nfrom = \"gm50\"\nratio = 80\n{tail}"
+    ))
+    .unwrap();
+    assert_eq!(overridden.ratio, 80.0);
+    assert_eq!(overridden.kt, by_table.kt);
+    // An inline catalogue ([actuators.NAME] tables) works the same.
+    let inline_cat = parse(&format!(
+        "{head}actuator = \"gm50\"\n{tail}[actuators.gm50]\n{}",
+        entry_keys()
+    ))
+    .unwrap();
+    assert_eq!(inline_cat, by_table);
+    // An unknown entry lists the catalogue's; a missing catalogue file names the key and path.
+    let e = parse(&format!(
+        "actuators = \"motors.toml\"\n{head}actuator = \"gm99\"\n{tail}"
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("\"gm99\" is not an entry of the actuator catalogue")
+            && e.contains("gm50, other"),
+        "{e}"
+    );
+    let e = parse(&format!(
+        "actuators = \"nowhere.toml\"\n{head}actuator = \"gm50\"\n{tail}"
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("actuators = \"nowhere.toml\"") && e.contains("nowhere.toml"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A free joint with an actuator is driven by `motor_torque`; `effort` beside an actuator, and
+/// `motor_torque` without one or on a prescribed joint, are refused with the reason.
+#[test]
+fn motor_torque_goes_with_an_actuator_on_a_free_joint() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let base = scenario(0.1, 400.0);
+    for (from, to, want) in [
+        (
+            "motion = \"-0.4*cos(PI*t/2)^2\"",
+            "effort = 1.0",
+            "give motor_torque (N*m at the motor) instead of effort",
+        ),
+        (
+            "motion = \"1.2 - 8*t^3\"",
+            "motor_torque = 0.1",
+            "motor_torque needs an actuator",
+        ),
+        (
+            "motion = \"-0.4*cos(PI*t/2)^2\"",
+            "motion = \"-0.4*cos(PI*t/2)^2\"\nmotor_torque = 0.1",
+            "needs exactly one of motion, table, effort, motor_torque, passive = true (got 2)",
+        ),
+    ] {
+        let text = base.replace(from, to);
+        let e = ScenarioFile::parse(&text, "actuator.toml", Some(&dir), RobotSource::Files)
+            .err()
+            .unwrap_or_else(|| panic!("{to} accepted"))
+            .to_string();
+        assert!(e.contains(want), "{to}: {e}");
+    }
+    // Accepted: a free joint_a driven by its motor.
+    let text = base.replace("motion = \"-0.4*cos(PI*t/2)^2\"", "motor_torque = 0.01");
+    let f = ScenarioFile::parse(&text, "actuator.toml", Some(&dir), RobotSource::Files).unwrap();
+    assert!(f.scenario.actuators[1].is_some());
+}
+
+/// A URDF's ROS `<transmission>` (tests/data/transmission_arm.urdf: a
+/// `transmission_interface/SimpleTransmission` with `<mechanicalReduction>100` on "shoulder",
+/// and `<dynamics friction="0.3">` there) supplies the ratio and the joint-side friction of an
+/// actuator table that gives neither; the table's own keys override both.
+#[test]
+fn a_urdf_transmission_supplies_the_ratio_and_the_scenario_overrides_it() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let text = |keys: &str| {
+        format!(
+            "robot = \"transmission_arm.urdf\"\ndt = 1e-3\nduration = 0.1\n[joints.shoulder]\nmotion = \"0.3*sin(t)\"\n[joints.shoulder.actuator]\nrotor_inertia = 1e-5\n{keys}"
+        )
+    };
+    let actuator = |keys: &str| {
+        ScenarioFile::parse(&text(keys), "t.toml", Some(&dir), RobotSource::Files)
+            .map(|f| f.scenario.actuators[f.model.joint_index("shoulder").unwrap()].clone())
+    };
+    let from_urdf = actuator("").unwrap().unwrap();
+    assert_eq!(from_urdf.ratio, 100.0);
+    assert_eq!(from_urdf.joint_friction, 0.3);
+    let own = actuator("ratio = 30\njoint_friction = 0.1\n")
+        .unwrap()
+        .unwrap();
+    assert_eq!(own.ratio, 30.0);
+    assert_eq!(own.joint_friction, 0.1);
+    // Without a transmission for the joint, the table must give the ratio.
+    let e = ScenarioFile::parse(
+        &text("")
+            .replace(
+                "robot = \"transmission_arm.urdf\"",
+                "robot = \"../../robots/three_member.urdf\"",
+            )
+            .replace("shoulder", "joint_a"),
+        "t.toml",
+        Some(&dir),
+        RobotSource::Files,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("gives no ratio: give ratio, or a <transmission> with a <mechanicalReduction> for joint \"joint_a\""),
+        "{e}"
+    );
+}
+
+/// The joint-side friction f enters a prescribed joint's motor torque as the gearbox's output
+/// τ + f sign(q̇): turning at a constant 0.3 rad/s without gravity the joint's effort is 0 (a
+/// rigid body turning steadily about a fixed axis needs no moment along it), so the motor's
+/// torque is the friction's alone, f/(N η), while without f it is 0 (to rounding).
+#[test]
+fn joint_friction_adds_to_a_prescribed_joints_motor_torque() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let peak = |keys: &str| {
+        let text = format!(
+            "robot = \"transmission_arm.urdf\"\ndt = 1e-3\nduration = 0.1\ngravity = [0, 0, 0]\n[joints.shoulder]\nmotion = \"0.3*t\"\n[joints.shoulder.actuator]\nefficiency = 0.8\n{keys}"
+        );
+        let f = ScenarioFile::parse(&text, "t.toml", Some(&dir), RobotSource::Files).unwrap();
+        let j = f.model.joint_index("shoulder").unwrap();
+        let r = kinetostat::run::simulate(Arc::new(f.model), f.scenario, &[]).unwrap();
+        r.sizing.joints[j].actuator.clone().unwrap()
+    };
+    let (with, without) = (peak(""), peak("joint_friction = 0\n"));
+    let f = 0.3 / (100.0 * 0.8);
+    assert!(
+        (with.peak_torque.value - f).abs() < 1e-12,
+        "{:?}",
+        with.peak_torque
+    );
+    assert!((with.rms_torque - f).abs() < 1e-12, "{}", with.rms_torque);
+    assert!(
+        without.peak_torque.value < 1e-12,
+        "{:?}",
+        without.peak_torque
+    );
+}

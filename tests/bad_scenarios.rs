@@ -193,7 +193,7 @@ scenario_cases! {
     fixed_joint_driven: Read "fixed_joint_driven.toml" =>
         ["[joints.weld]", "is a fixed joint: it cannot be driven"];
     two_drives: Read "two_drives.toml" =>
-        ["[joints.joint_a]", "needs exactly one of motion, table, effort, passive = true (got 2)"];
+        ["[joints.joint_a]", "needs exactly one of motion, table, effort, motor_torque, passive = true (got 2)"];
     expression_does_not_parse: Read "expression_does_not_parse.toml" =>
         ["\"sin(\"", "[joints.joint_a] motion", "does not parse"];
     expression_unknown_variable: Read "expression_unknown_variable.toml" =>

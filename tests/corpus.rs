@@ -432,7 +432,8 @@ fn table() -> String {
                         }
                         WarningKind::IgnoredMimic => "`<mimic>` that couples nothing, ignored",
                         WarningKind::EmptyTexture => "`<texture>` without a filename, ignored",
-                        WarningKind::SkippedElement => "",
+                        // Left out, like the skipped ROS extensions they are.
+                        WarningKind::IgnoredTransmission | WarningKind::SkippedElement => "",
                     };
                     if !k.is_empty() {
                         *kinds.entry(k).or_default() += 1;

@@ -987,9 +987,10 @@ fn empty_texture_is_ignored_with_a_warning() {
 /// skipped.urdf: `<xacro:include>` at line 8 (namespace declared on `<robot>`); `<gazebo>` at
 /// lines 10, 20, 34, 35 (the children of the first one are skipped with it, not counted); an
 /// unknown `<sensor_mount>` at line 27 in the link "arm" (line 21); a `<transmission>` at line
-/// 29 (holding a `<joint>` of its own, not a URDF joint). One warning per unknown tag, and
-/// one for ROS's extensions (`<gazebo>`, `<transmission>`) together, at the first of them;
-/// after the loader's others (here there are none). The arm: `τ = −g`.
+/// 29 (holding a `<joint>` of its own, not a URDF joint), a simple one, which is read (the
+/// joint's reduction), not skipped. One warning per unknown tag, and one for ROS's extensions
+/// (here the `<gazebo>`) together, at the first of them; after the loader's others (here there
+/// are none). The arm: `τ = −g`.
 #[test]
 fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
     let model = load("skipped.urdf", InertiaPolicy::Warn);
@@ -1007,11 +1008,19 @@ fn non_urdf_elements_are_skipped_with_one_warning_per_tag() {
         "robot \"skipped\"",
         Some(10),
         &[
-            "skipped 4 <gazebo> elements (lines 10, 20, 34, …)",
-            "<transmission> (line 29)",
+            "skipped 4 <gazebo> elements (lines 10, 20, 34, …): ",
             "ROS simulator and controller settings",
         ],
     );
+    assert!(
+        !model
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("transmission")),
+        "the simple <transmission> is read, not skipped:\n{}",
+        listing(&model.warnings)
+    );
+    assert_eq!(model.joints[0].reduction, Some(1.0));
     check_warning(
         find("xacro:include"),
         WarningKind::SkippedElement,

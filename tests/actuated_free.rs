@@ -1,0 +1,337 @@
+//! Free joints with an actuator (src/actuator.rs, "Prescribed and free joints"): the motor's
+//! torque drives the joint through the gearbox, the rotor's and gearbox's inertia are reflected
+//! onto it (J N², MuJoCo's `armature`) and the Coulomb friction acts by a stick–slip impulse.
+//!
+//! Every expected value is worked out here by hand from the URDF numbers written below:
+//!
+//! * **Reflected inertia.** A body turning about a vertical axis (gravity along the axis: no
+//!   moment) with I = I_zz + m d² about it, a motor torque τ_m through ratio N and efficiency
+//!   η_d: q̈ = N η_d τ_m / (I + J N²), a constant. rapier's step is semi-implicit Euler,
+//!   v_{n+1} = v_n + dt q̈, q_{n+1} = q_n + dt v_{n+1}, whose exact solution under a constant
+//!   acceleration is v_n = n dt q̈, q_n = q̈ dt² n(n+1)/2 (the continuous ½ q̈ t² plus
+//!   ½ q̈ dt t, the scheme's first-order lag). The simulation must follow it to rounding.
+//! * **Coulomb friction on a pendulum.** A bob of mass m at distance l below a horizontal hinge,
+//!   I about the hinge, F = N c_c + f (motor and joint friction): the friction holds it at rest
+//!   wherever m g l |sin q| ≤ F. Released from rest at q₀ beyond that angle, it swings and
+//!   stops where its energy loss equals the friction's work, m g l (cos q₁ − cos q₀) =
+//!   F (q₀ − q₁), and stays there if m g l |sin q₁| ≤ F.
+
+use kinetostat::scenario_file::{RobotSource, ScenarioFile};
+use kinetostat::sim::{Simulation, StepResult};
+use std::sync::Arc;
+
+/// A body on a vertical hinge: m = 1 kg, CoM 0.1 m off the axis, I_zz = `izz` about the CoM.
+fn turntable(izz: f64) -> String {
+    format!(
+        r#"<robot name="turntable">
+  <link name="base"/>
+  <link name="table">
+    <inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+      <inertia ixx="0.01" iyy="0.01" izz="{izz}" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="hinge" type="continuous">
+    <parent link="base"/><child link="table"/><axis xyz="0 0 1"/>
+  </joint>
+</robot>"#
+    )
+}
+
+const PENDULUM: &str = r#"<robot name="friction_pendulum">
+  <link name="base"/>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -0.5"/><mass value="2"/>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="hinge" type="continuous">
+    <parent link="base"/><child link="bob"/><axis xyz="0 1 0"/>
+    <dynamics friction="0.3"/>
+  </joint>
+</robot>"#;
+
+fn run(urdf: &str, scenario: &str) -> Vec<StepResult> {
+    let f = ScenarioFile::parse(
+        scenario,
+        "free_actuator.toml",
+        None,
+        RobotSource::Embedded(urdf, "test.urdf"),
+    )
+    .unwrap();
+    let mut sim = Simulation::new(Arc::new(f.model), f.scenario).unwrap();
+    let mut out = Vec::new();
+    sim.run(|r| {
+        out.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    out
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+const DT: f64 = 1e-3;
+// I = I_zz + m d² = 0.02 + 0.01; J N² = (5e-5 + 2.5e-5) · 20² = 0.03.
+const N: f64 = 20.0;
+const I_LINK: f64 = 0.03;
+const ARMATURE: f64 = 0.03;
+const TAU_M: f64 = 0.01;
+
+fn turntable_scenario(efficiency: &str, v0: f64) -> String {
+    format!(
+        r#"robot = "turntable.urdf"
+dt = {DT}
+duration = 1.0
+[joints.hinge]
+motor_torque = {TAU_M}
+v0 = {v0}
+[joints.hinge.actuator]
+ratio = {N}
+rotor_inertia = 5e-5
+gear_inertia = 2.5e-5
+efficiency = {efficiency}
+kt = 0.05
+"#
+    )
+}
+
+/// Rounding only: the steps' sums of dt·q̈ accumulate about 1e3 roundings of 1e-16 each.
+const ROUNDING: f64 = 1e-11;
+
+#[test]
+fn reflected_inertia_matches_the_closed_form() {
+    let eta = 0.8;
+    let steps = run(&turntable(0.02), &turntable_scenario(&eta.to_string(), 0.0));
+    let a = N * eta * TAU_M / (I_LINK + ARMATURE);
+    assert_eq!(steps.len(), 1001);
+    for r in &steps {
+        let n = r.step as f64;
+        let s = &r.joints[0];
+        assert!(
+            rel(s.acceleration, a) < ROUNDING,
+            "q̈ {} vs {a} at step {}",
+            s.acceleration,
+            r.step
+        );
+        if r.step > 0 {
+            assert!(rel(s.velocity, n * DT * a) < ROUNDING, "step {}", r.step);
+            let q = a * DT * DT * n * (n + 1.0) / 2.0;
+            assert!(
+                rel(s.position, q) < ROUNDING,
+                "q {} vs {q} at {}",
+                s.position,
+                r.step
+            );
+        }
+        // The motor's side: τ_m as given, ω = N q̇, I = τ_m / k_t; the gearbox's output
+        // N η τ_m is the joint's whole effort (no friction), what the link's motion needs.
+        let m = r.motors[0].expect("the hinge has an actuator");
+        assert_eq!(m.torque, TAU_M);
+        assert!(rel(m.speed, N * s.velocity) < 1e-15 || s.velocity == 0.0);
+        assert!(rel(m.current.unwrap(), TAU_M / 0.05) < 1e-15);
+        assert!(rel(m.output, N * eta * TAU_M) < 1e-15);
+        assert!(
+            rel(r.wrenches[0].actuation, I_LINK * a) < 1e-9,
+            "the link's effort {} vs I q̈ = {}",
+            r.wrenches[0].actuation,
+            I_LINK * a
+        );
+    }
+}
+
+/// The same motion with the armature built into the link's inertia and the gearbox's torque
+/// applied as the joint's effort.
+#[test]
+fn armature_equals_inertia_built_into_the_link() {
+    let with = run(&turntable(0.02), &turntable_scenario("1.0", 0.0));
+    let built_in = run(
+        &turntable(0.02 + ARMATURE),
+        &format!(
+            "robot = \"t.urdf\"\ndt = {DT}\nduration = 1.0\n[joints.hinge]\neffort = {}\n",
+            N * TAU_M
+        ),
+    );
+    for (a, b) in with.iter().zip(&built_in) {
+        let (x, y) = (&a.joints[0], &b.joints[0]);
+        for (u, v) in [
+            (x.position, y.position),
+            (x.velocity, y.velocity),
+            (x.acceleration, y.acceleration),
+        ] {
+            assert!(
+                (u - v).abs() <= ROUNDING * v.abs().max(1e-6),
+                "step {}: {u} vs {v}",
+                a.step
+            );
+        }
+    }
+}
+
+/// A motor that brakes a joint moving against it passes N τ_m / η_b through the gearbox (the
+/// gearbox's losses add to the braking); once the joint turns its way, N η_d τ_m.
+#[test]
+fn efficiency_takes_the_side_the_power_flows_through() {
+    let (eta_d, eta_b, v0) = (0.9, 0.5, -0.2);
+    let steps = run(
+        &turntable(0.02),
+        &turntable_scenario(&format!("[{eta_d}, {eta_b}]"), v0),
+    );
+    let brake = N * TAU_M / eta_b / (I_LINK + ARMATURE);
+    let drive = N * eta_d * TAU_M / (I_LINK + ARMATURE);
+    let mut seen_drive = false;
+    for r in &steps {
+        let s = &r.joints[0];
+        let expected = if s.velocity < 0.0 { brake } else { drive };
+        seen_drive |= s.velocity > 0.0;
+        assert!(
+            rel(s.acceleration, expected) < ROUNDING,
+            "step {}: q̇ {} q̈ {} vs {expected}",
+            r.step,
+            s.velocity,
+            s.acceleration
+        );
+    }
+    assert!(seen_drive, "the joint never turned the motor's way");
+}
+
+// The pendulum: m g l = 2 · 9.81 · 0.5; I = I_yy + m l² = 0.01 + 0.5; J N² = 1e-4 · 10² = 0.01;
+// F = N c_c + f = 10 · 0.05 + 0.3 (the URDF's <dynamics friction>).
+const MGL: f64 = 2.0 * 9.81 * 0.5;
+const I_PEND: f64 = 0.51 + 0.01;
+const F: f64 = 0.8;
+
+fn pendulum(q0: f64, dt: f64) -> Vec<StepResult> {
+    run(
+        PENDULUM,
+        &format!(
+            r#"robot = "p.urdf"
+dt = {dt}
+duration = 2.0
+[joints.hinge]
+passive = true
+q0 = {q0}
+[joints.hinge.actuator]
+ratio = 10
+rotor_inertia = 1e-4
+coulomb = 0.05
+"#
+        ),
+    )
+}
+
+/// E(t) = ½ I q̇² + m g l (1 − cos q), and the friction's work so far, F Σ|Δq|.
+fn energy_balance(steps: &[StepResult]) -> f64 {
+    let e = |r: &StepResult| {
+        let s = &r.joints[0];
+        0.5 * I_PEND * s.velocity * s.velocity + MGL * (1.0 - s.position.cos())
+    };
+    let e0 = e(&steps[0]);
+    let mut work = 0.0;
+    let mut worst = 0.0f64;
+    for w in steps.windows(2) {
+        work += F * (w[1].joints[0].position - w[0].joints[0].position).abs();
+        worst = worst.max((e0 - e(&w[1]) - work).abs());
+    }
+    worst / e0.max(1e-300)
+}
+
+#[test]
+fn friction_holds_a_pendulum_below_its_holding_angle() {
+    let hold = (F / MGL).asin();
+    let q0 = 0.85 * hold;
+    let steps = pendulum(q0, 1e-3);
+    for r in &steps {
+        let s = &r.joints[0];
+        // Exactly at rest: the friction's impulse cancels the step's velocity whole.
+        assert_eq!(s.velocity, 0.0, "step {}", r.step);
+        assert_eq!(s.position, q0, "step {}", r.step);
+        // What the friction holds: the weight's moment, m g l sin q₀ (rounding of one solve).
+        assert!(
+            rel(r.friction[0], MGL * q0.sin()) < 1e-12,
+            "friction {} vs {}",
+            r.friction[0],
+            MGL * q0.sin()
+        );
+    }
+    assert_eq!(energy_balance(&steps), 0.0);
+}
+
+/// Where the swing from q₀ stops: m g l (cos q₁ − cos q₀) = F (q₀ − q₁), by bisection.
+fn stop_angle(q0: f64) -> f64 {
+    let g = |q: f64| MGL * (q.cos() - q0.cos()) - F * (q0 - q);
+    // g(q₀) = 0 is the start; the stop is the root below q₀ where the bob has swung through.
+    let (mut lo, mut hi) = (-q0, q0 - 1e-9);
+    assert!(g(lo) < 0.0 && g(hi) > 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn friction_stops_a_swinging_pendulum_where_the_energy_says_without_chatter() {
+    let q0 = 0.2;
+    let q1 = stop_angle(q0);
+    // The closed form's stop holds: |m g l sin q₁| ≤ F.
+    assert!(MGL * q1.sin().abs() < F, "q1 = {q1}");
+    let mut errors = Vec::new();
+    let mut balances = Vec::new();
+    for dt in [1e-3, 1e-4] {
+        let steps = pendulum(q0, dt);
+        // The swing: the velocity never turns positive (no chatter, no swing back); once
+        // it is zero after moving, it stays exactly zero and the bob exactly still.
+        let mut stopped: Option<(usize, f64)> = None;
+        for r in &steps[1..] {
+            let s = &r.joints[0];
+            match stopped {
+                None => {
+                    assert!(s.velocity <= 0.0, "dt {dt}: q̇ {} at {}", s.velocity, r.step);
+                    if s.velocity == 0.0 {
+                        stopped = Some((r.step, s.position));
+                    }
+                }
+                Some((_, q)) => {
+                    assert_eq!(s.velocity, 0.0, "dt {dt}: moved again at step {}", r.step);
+                    assert_eq!(s.position, q, "dt {dt}: moved again at step {}", r.step);
+                }
+            }
+        }
+        let (at, q) = stopped.expect("the pendulum never stopped");
+        // Half a small-swing period, π √(I/(m g l)) ≈ 0.72 s, give or take the friction.
+        let t = at as f64 * dt;
+        assert!(t > 0.5 && t < 1.0, "dt {dt}: stopped at t = {t}");
+        errors.push((q - q1).abs());
+        balances.push(energy_balance(&steps));
+    }
+    // Semi-implicit Euler is first order, and its energy error sits in the kinetic term,
+    // which vanishes where the bob stops: what is left of the stop's error is where the last
+    // step lands, within q̈ dt² of the true stop, with q̈ = (F − m g l |sin q₁|)/I ≈ 0.85 rad/s²
+    // there: 8.5e-9 rad at dt = 1e-4 (measured: 2.7e-9, and 1.4e-7 at dt = 1e-3). The energy
+    // balance holds within the scheme's O(ω dt) relative error, ω = √(m g l / I) ≈ 4.3 rad/s:
+    // 4.3e-4 at dt = 1e-4 (measured: 7.6e-5, and 7.6e-4 at dt = 1e-3).
+    let q_dd = (F - MGL * q1.sin().abs()) / I_PEND;
+    assert!(
+        errors[1] < 2.0 * q_dd * 1e-8,
+        "stop at dt = 1e-4 off by {:e} rad",
+        errors[1]
+    );
+    assert!(
+        errors[1] < errors[0] / 5.0,
+        "stop errors {errors:?} do not converge at first order"
+    );
+    let omega = (MGL / I_PEND).sqrt();
+    assert!(
+        balances[1] < omega * 1e-4,
+        "energy balance at dt = 1e-4: {:e}",
+        balances[1]
+    );
+    assert!(
+        balances[1] < balances[0] / 5.0,
+        "energy balances {balances:?} do not converge at first order"
+    );
+}
