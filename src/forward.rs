@@ -53,6 +53,17 @@
 //! negligible in the comparison. The accelerations reported are those of the dynamics at `t_n`
 //! (not finite differences).
 //!
+//! # Actuators
+//!
+//! A free joint with an actuator ([`crate::actuator`]) is driven by its motor's torque τ_m: the
+//! joint's generalized force is the gearbox's output (`Actuator::joint_torque`, the efficiency
+//! on the side the power flows through at the evaluation's q̇), its damping adds the motor's
+//! reflected viscous friction c_v N², and its row of the mass matrix the reflected inertia
+//! (J_rotor + J_gear) N² on the diagonal. Coulomb friction (the motor's N c_c, the joint's f)
+//! is not integrated here: its stick and slip would need events of their own. A run with it
+//! on a free joint has no forward-dynamics reference ([`ForwardReference::coulomb_joint`]):
+//! it is compared with Newton–Euler on its own motion, and says so.
+//!
 //! # Joint stops
 //!
 //! A free independent coordinate with a `<limit>` (revolute or prismatic) stays within
@@ -155,6 +166,10 @@ struct Free {
     offset: f64,
     effort: TimeFunction,
     damping: f64,
+    /// The reflected inertia of its actuator (kg·m² or kg), 0 without one.
+    armature: f64,
+    /// Its actuator, through which the effort (then the motor's torque) reaches the joint.
+    gear: Option<crate::actuator::Actuator>,
 }
 
 /// A spatial inertia about the world origin in world axes: mass, first moment `h = m p_c`,
@@ -509,8 +524,14 @@ impl Dynamics {
         self.r.iter_mut().for_each(|e| *e = 0.0);
         for (f, free) in self.free.iter().enumerate() {
             let j = free.joint;
-            let qf = self.tau[f] - free.damping * self.qd[j] - self.bias[f] + self.q_load[f];
+            let tau = match &free.gear {
+                Some(a) => a.joint_torque(self.tau[f], self.qd[j]),
+                None => self.tau[f],
+            };
+            let qf = tau - free.damping * self.qd[j] - self.bias[f] + self.q_load[f];
             self.r[free.coord] += free.multiplier * qf;
+            self.a[free.coord * nc + free.coord] +=
+                free.multiplier * free.multiplier * free.armature;
             for (g, other) in self.free.iter().enumerate() {
                 self.a[free.coord * nc + other.coord] +=
                     free.multiplier * other.multiplier * self.mff[f * nf + g];
@@ -604,6 +625,17 @@ pub struct ForwardReference {
 }
 
 impl ForwardReference {
+    /// The first free joint whose actuator has Coulomb friction, which this reference does not
+    /// integrate.
+    pub fn coulomb_joint(model: &Model, scenario: &Scenario) -> Option<usize> {
+        (0..model.joints.len()).find(|&j| {
+            matches!(scenario.drives[j], Drive::Effort { .. })
+                && scenario.actuators[j]
+                    .as_ref()
+                    .is_some_and(|a| a.joint_coulomb() > 0.0)
+        })
+    }
+
     /// The reference for a run of `scenario` on `model`; `None` when the scenario has no free
     /// joint (every movable joint prescribed).
     pub fn new(model: &Model, scenario: &Scenario) -> Result<Option<ForwardReference>> {
@@ -615,6 +647,10 @@ impl ForwardReference {
             .iter()
             .any(|d| matches!(d, Drive::Effort { .. }))
         {
+            return Ok(None);
+        }
+        // Coulomb friction's stick and slip are not integrated here (see the module docs).
+        if Self::coulomb_joint(model, scenario).is_some() {
             return Ok(None);
         }
         // The joints' own limits, as [lo, hi] (infinite where none).
@@ -715,7 +751,12 @@ impl ForwardReference {
                 multiplier,
                 offset,
                 effort: effort.clone(),
-                damping: model.joints[j].damping,
+                damping: model.joints[j].damping
+                    + scenario.actuators[j]
+                        .as_ref()
+                        .map_or(0.0, |a| a.joint_viscous()),
+                armature: scenario.actuators[j].as_ref().map_or(0.0, |a| a.armature()),
+                gear: scenario.actuators[j].clone(),
             });
         }
         for (c, co) in coords.iter().enumerate() {

@@ -406,6 +406,13 @@ impl Simulation {
                 sim.model.joints[st.joint].name, st.lower, st.upper
             ));
         }
+        if let Some(j) = crate::forward::ForwardReference::coulomb_joint(&sim.model, &sim.scenario)
+        {
+            sim.notes.push(format!(
+                "joint \"{}\" is free and its actuator has Coulomb friction, whose stick and slip the forward-dynamics reference does not integrate: the run's wrenches are checked by Newton-Euler on its own motion, but its motion has no independent check",
+                sim.model.joints[j].name
+            ));
+        }
         // A piecewise law whose position or velocity jumps has an infinite acceleration there.
         let n = sim.scenario.num_steps();
         for (j, d) in sim.scenario.drives.iter().enumerate() {

@@ -57,14 +57,56 @@ impl Peak {
     }
 }
 
+/// An f64 in JSON that may be infinite: a number, or "inf", "-inf", "nan" (JSON has no
+/// infinity, and serde_json would write null, which does not read back).
+mod non_finite {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else if x.is_nan() {
+            s.serialize_str("nan")
+        } else if *x > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Either {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Either::deserialize(d)? {
+            Either::Number(x) => Ok(x),
+            Either::Text(t) => match t.as_str() {
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                other => Err(serde::de::Error::custom(format!(
+                    "\"{other}\" is not a number"
+                ))),
+            },
+        }
+    }
+}
+
 /// A joint's peak against one of its URDF ratings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct LimitCheck {
     /// The rating from `<limit>` (N·m or N; rad/s or m/s).
+    #[serde(with = "non_finite")]
     pub limit: f64,
     /// The run's peak magnitude.
     pub peak: f64,
-    /// (limit − peak) / limit: the fraction of the rating left; negative when exceeded.
+    /// (limit − peak) / limit: the fraction of the rating left; negative when exceeded (−∞ for
+    /// an operating point where the torque–speed envelope allows no torque: JSON's "-inf").
+    #[serde(with = "non_finite")]
     pub margin: f64,
     /// peak ≤ limit.
     pub pass: bool,
@@ -117,6 +159,9 @@ pub struct ActuatorSizing {
     /// When the envelope's smallest margin occurred (s).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub envelope_time: Option<f64>,
+    /// The motor speed at that point (rad/s).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub envelope_speed: Option<f64>,
     /// The peak gearbox output torque (the joint effort plus the joint-side friction the drive
     /// overcomes) against `gear_peak_torque`.
     #[serde(skip_serializing_if = "Option::is_none", default)]
@@ -250,15 +295,46 @@ impl Sizing {
             }
             if let Some(a) = &j.actuator {
                 for (what, c) in a.checks() {
-                    if let Some(c) = c.filter(|c| !c.pass) {
+                    let Some(c) = c.filter(|c| !c.pass) else {
+                        continue;
+                    };
+                    if what == "torque-speed envelope" {
+                        let (t, w) = (
+                            a.envelope_time.unwrap_or(f64::NAN),
+                            a.envelope_speed.unwrap_or(f64::NAN),
+                        );
                         out.push(format!(
-                            "joint \"{}\": {what} {} exceeds its rating {} (margin {}%)",
+                            "joint \"{}\": at t = {} s the motor's operating point ({} N*m at {} rad/s) lies outside its torque-speed envelope, which {}",
                             j.name,
+                            crate::text::short(t),
                             crate::text::short(c.peak),
-                            crate::text::short(c.limit),
-                            fixed(100.0 * c.margin, 1)
+                            crate::text::short(w),
+                            if c.limit > 0.0 {
+                                format!(
+                                    "allows {} N*m there (margin {}%)",
+                                    crate::text::short(c.limit),
+                                    fixed(100.0 * c.margin, 1)
+                                )
+                            } else {
+                                "allows no torque at that speed".to_string()
+                            }
                         ));
+                        continue;
                     }
+                    let unit = if what.contains("speed") {
+                        "rad/s"
+                    } else if what.starts_with("gearbox") {
+                        j.effort_unit.as_ref()
+                    } else {
+                        "N*m"
+                    };
+                    out.push(format!(
+                        "joint \"{}\": {what} {} {unit} exceeds its rating {} {unit} (margin {}%)",
+                        j.name,
+                        crate::text::short(c.peak),
+                        crate::text::short(c.limit),
+                        fixed(100.0 * c.margin, 1)
+                    ));
                 }
             }
         }
@@ -312,7 +388,7 @@ impl Sizing {
                                     _ => "rad/s".to_string(),
                                 };
                                 format!(
-                                    "{what} {} {} {unit} ({}%)",
+                                    "{what} {} {} {unit} ({})",
                                     if c.pass { "PASS" } else { "FAIL" },
                                     c.limit,
                                     percent(c.margin)
@@ -400,7 +476,7 @@ impl Sizing {
                 .filter_map(|(what, c)| {
                     c.map(|c| {
                         format!(
-                            "{what} {} ({}%)",
+                            "{what} {} ({})",
                             if c.pass { "PASS" } else { "FAIL" },
                             percent(c.margin)
                         )
@@ -445,14 +521,17 @@ impl Sizing {
     }
 }
 
-/// A margin as a percentage with one decimal and its sign ("+63.4", "-12.0"); "0.0", unsigned,
-/// where it rounds to zero.
+/// A margin as a percentage with one decimal, its sign and "%" ("+63.4%", "-12.0%"); "0.0%",
+/// unsigned, where it rounds to zero; words for a point the envelope allows no torque at.
 fn percent(margin: f64) -> String {
+    if margin == f64::NEG_INFINITY {
+        return "no torque allowed at that speed".to_string();
+    }
     let p = fixed(100.0 * margin, 1);
     if p.starts_with('-') || p.bytes().all(|b| b == b'0' || b == b'.') {
-        p
+        format!("{p}%")
     } else {
-        format!("+{p}")
+        format!("+{p}%")
     }
 }
 
@@ -489,8 +568,8 @@ struct MotorAcc {
     /// The gearbox's output torque: its peak and ∫ τ_out² dt.
     peak_output: Peak,
     sq_output: f64,
-    /// Smallest envelope margin: (margin, envelope torque, |τ_m|, t).
-    envelope: Option<(f64, f64, f64, f64)>,
+    /// Smallest envelope margin: (margin, envelope torque, |τ_m|, t, ω).
+    envelope: Option<(f64, f64, f64, f64, f64)>,
     /// Previous sample: (t, τ_m², I² R, |τ_m ω|, τ_out²).
     prev: Option<(f64, f64, f64, f64, f64)>,
 }
@@ -518,13 +597,14 @@ fn actuator_sizing(act: &crate::actuator::Actuator, m: &MotorAcc, duration: f64)
         motor_peak: check(act.peak_torque, m.peak_torque.value),
         motor_rms: check(act.rated_torque, rms_torque),
         motor_speed: check(act.max_speed, m.peak_speed.value),
-        envelope: m.envelope.map(|(margin, env, tq, _)| LimitCheck {
+        envelope: m.envelope.map(|(margin, env, tq, _, _)| LimitCheck {
             limit: env,
             peak: tq,
             margin,
             pass: margin >= 0.0,
         }),
         envelope_time: m.envelope.map(|e| e.3),
+        envelope_speed: m.envelope.map(|e| e.4),
         gear_peak: check(act.gear_peak_torque, m.peak_output.value),
         gear_rms: check(act.gear_rated_torque, rms_output),
         gear_speed: check(act.max_input_speed, m.peak_speed.value),
@@ -630,7 +710,7 @@ impl SizingTracker {
                     act.envelope(mp.speed),
                 ) && m.envelope.is_none_or(|(w, ..)| margin < w)
                 {
-                    m.envelope = Some((margin, env, mp.torque.abs(), t));
+                    m.envelope = Some((margin, env, mp.torque.abs(), t, mp.speed));
                 }
                 let (t2, cu, pw, o2) = (
                     mp.torque * mp.torque,

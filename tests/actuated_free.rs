@@ -335,3 +335,67 @@ fn friction_stops_a_swinging_pendulum_where_the_energy_says_without_chatter() {
         "energy balances {balances:?} do not converge at first order"
     );
 }
+
+/// The forward-dynamics reference (src/forward.rs, RK4 without rapier) carries the actuator
+/// too: on the turntable its motion is the closed form's, q = ½ q̈ t² with
+/// q̈ = N η_d τ_m / (I + J N²) (RK4 integrates a constant acceleration exactly: rounding
+/// only), and the viscous friction reflected as c_v N² makes the velocity approach
+/// N η τ_m / (c_v N²) as 1 − exp(−c_v N² t / (I + J N²)).
+#[test]
+fn the_forward_reference_integrates_the_actuator() {
+    let parse = |scenario: &str| {
+        let f = ScenarioFile::parse(
+            scenario,
+            "fwd.toml",
+            None,
+            RobotSource::Embedded(&turntable(0.02), "t.urdf"),
+        )
+        .unwrap();
+        (f.model, f.scenario)
+    };
+    let (model, scenario) = parse(&turntable_scenario("0.8", 0.0));
+    let mut fwd = kinetostat::forward::ForwardReference::new(&model, &scenario)
+        .unwrap()
+        .expect("a free joint has a reference");
+    let a = N * 0.8 * TAU_M / (I_LINK + ARMATURE);
+    for _ in 0..=1000 {
+        let s = fwd.advance(&model).unwrap();
+        let t = s.time;
+        assert!((s.q[0] - 0.5 * a * t * t).abs() <= 1e-12 * (0.5 * a).max(0.5 * a * t * t));
+        assert!(rel(s.qdd[0], a) < 1e-12, "{} vs {a}", s.qdd[0]);
+    }
+    let cv = 1e-4;
+    let (model, scenario) = parse(
+        &turntable_scenario("0.8", 0.0).replace("kt = 0.05", &format!("kt = 0.05\nviscous = {cv}")),
+    );
+    let mut fwd = kinetostat::forward::ForwardReference::new(&model, &scenario)
+        .unwrap()
+        .unwrap();
+    let (c, i) = (cv * N * N, I_LINK + ARMATURE);
+    for _ in 0..=1000 {
+        let s = fwd.advance(&model).unwrap();
+        let v = N * 0.8 * TAU_M / c * (1.0 - (-c * s.time / i).exp());
+        // RK4's global error at h = 1 ms on a rate c/I = 0.67/s: (c h / I)⁴ ≈ 2e-13 relative.
+        assert!(
+            (s.qd[0] - v).abs() <= 1e-10 * v.max(1e-9),
+            "{} vs {v}",
+            s.qd[0]
+        );
+    }
+    // With Coulomb friction there is no forward reference, and the run says so.
+    let (model, scenario) =
+        parse(&turntable_scenario("0.8", 0.0).replace("kt = 0.05", "kt = 0.05\ncoulomb = 1e-4"));
+    assert!(
+        kinetostat::forward::ForwardReference::new(&model, &scenario)
+            .unwrap()
+            .is_none()
+    );
+    let sim = Simulation::new(Arc::new(model), scenario).unwrap();
+    assert!(
+        sim.warnings()
+            .iter()
+            .any(|w| w.contains("joint \"hinge\" is free and its actuator has Coulomb friction")),
+        "{:?}",
+        sim.warnings()
+    );
+}
