@@ -119,7 +119,7 @@ pub struct Actuator {
 }
 
 /// The motor's side of one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct MotorPoint {
     /// ω (rad/s).
     pub speed: f64,

@@ -57,6 +57,15 @@ pub struct JointReport {
     pub constraint_force: [f64; 3],
     pub constraint_torque: [f64; 3],
     pub analytic: Option<AnalyticJoint>,
+    /// The motor's side at this instant, for a joint with an actuator (see
+    /// [`crate::actuator::MotorPoint`]: speed rad/s, torque N·m, current A, copper_loss W,
+    /// power W, output N·m or N).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor: Option<crate::actuator::MotorPoint>,
+    /// The Coulomb friction's generalized force on a free joint with an actuator (N·m or N),
+    /// part of `actuation`; left out where it is zero.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
 }
 
 /// A simulated value next to its analytic value.
@@ -237,6 +246,8 @@ pub(crate) fn joint_reports(
                 constraint_force: arr(&cf),
                 constraint_torque: arr(&ct),
                 analytic: an,
+                motor: r.motors.get(j).copied().flatten(),
+                friction: r.friction.get(j).copied().filter(|f| *f != 0.0),
             }
         })
         .collect()

@@ -601,3 +601,54 @@ fn joint_friction_adds_to_a_prescribed_joints_motor_torque() {
         without.peak_torque
     );
 }
+
+/// The JSON report gives the motor's side of each report time: at t = 0.5 s, joint_a's motor
+/// torque, speed and current equal the closed form's.
+#[test]
+fn the_json_report_has_the_motor_at_each_report_time() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-motor-json-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let text = scenario(0.1, 400.0).replace(
+        "robot = \"three_member.urdf\"",
+        &format!(
+            "robot = {:?}\nreport_times = [0.5]",
+            robots.join("three_member.urdf").display()
+        ),
+    );
+    std::fs::write(dir.join("a.toml"), text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kinetostat"))
+        .current_dir(&dir)
+        .args(["simulate", "--scenario", "a.toml", "--json", "-q"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let joints = v["times"][0]["joints"].as_array().unwrap();
+    let a = joints.iter().find(|j| j["name"] == "joint_a").unwrap();
+    let model = kinetostat::seed::model().unwrap();
+    let arm = SeedArm::from_model(&model, 9.81, Vector3::new(2.0, -3.0, 4.0)).unwrap();
+    let (tau, w, i, _) = by_hand(&arm, 0.5);
+    let m = &a["motor"];
+    for (key, want) in [
+        ("torque", tau),
+        ("speed", w),
+        ("current", i),
+        ("power", tau * w),
+    ] {
+        let got = m[key].as_f64().unwrap_or_else(|| panic!("{key}: {m}"));
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs(),
+            "{key}: {got} vs {want}"
+        );
+    }
+    // joint_b has no actuator, so no motor.
+    let b = joints.iter().find(|j| j["name"] == "joint_b").unwrap();
+    assert!(b.get("motor").is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
