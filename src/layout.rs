@@ -11,8 +11,9 @@
 //! - [`layout`]: a Foxglove (and Lichtblick) layout: the 3-D panel on `/robot`, `/loads`,
 //!   `/labels` and `/tf`; one plot per moving joint of its effort against the reference; the
 //!   reaction components of one joint (the base weld by default) and of each moving joint of a
-//!   small robot; and the joint positions. Panel titles are under `foxglovePanelTitle`, legends
-//!   above the plots.
+//!   small robot; the motor torque of the first joint with an actuator (`/actuator/<joint>`),
+//!   where there is one; and the joint positions. Panel titles are under
+//!   `foxglovePanelTitle`, legends above the plots.
 
 use crate::model::{Geometry, JointKind, Model};
 use crate::scenario::{Drive, Scenario};
@@ -409,6 +410,22 @@ pub fn layout(spec: &LayoutSpec) -> Value {
             model.links[joint.child].name
         );
         config.insert(id.clone(), plot(&title, paths));
+        reaction_ids.push(id);
+    }
+    // The motor torque of the first joint with an actuator.
+    if let Some(j) = spec.scenario.actuators.iter().position(|a| a.is_some())
+        && let Some(joint) = model.joints.get(j)
+    {
+        let name = &joint.name;
+        let id = "Plot!motor_torque".to_string();
+        let paths = vec![series(
+            format!("{}.torque_nm", topic_in_path(&format!("/actuator/{name}"))),
+            "τ_m",
+        )];
+        config.insert(
+            id.clone(),
+            plot(&format!("{name} motor torque τ_m (N·m)"), paths),
+        );
         reaction_ids.push(id);
     }
     // Joint positions.

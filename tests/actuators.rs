@@ -450,8 +450,7 @@ fn catalogue_entries_give_the_same_actuator_as_the_inline_table() {
     };
     let by_table = parse(&inline).unwrap();
     let by_name = parse(&format!(
-        "actuators = \"motors.toml\"\n{}actuator = \"gm50\"\n{tail}",
-        head.replace("[joints.joint_a]\n", "[joints.joint_a]\n")
+        "actuators = \"motors.toml\"\n{head}actuator = \"gm50\"\n{tail}"
     ))
     .unwrap();
     assert_eq!(by_name, by_table);

@@ -2120,3 +2120,344 @@ fn every_compression_holds_the_same_messages() {
         cleanup(&[&f.1]);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// 9. Actuators: `/actuator/<joint>` against the same log's joint state, by hand.
+// ---------------------------------------------------------------------------------------------
+
+// The seed arm with a gearbox and motor on joint A (the scenario of tests/actuators.rs).
+const ACT_N: f64 = 50.0;
+const ACT_ETA_D: f64 = 0.9;
+const ACT_ETA_B: f64 = 0.8;
+const ACT_J: f64 = 2e-6 + 1e-6;
+const ACT_CV: f64 = 1e-5;
+const ACT_CC: f64 = 1e-3;
+const ACT_KT: f64 = 0.05;
+const ACT_R: f64 = 1.5;
+
+fn actuated_seed_scenario(dt: f64, duration: f64) -> String {
+    format!(
+        r#"robot = "three_member.urdf"
+dt = {dt}
+duration = {duration}
+limits = "warn"
+[joints.joint_a]
+motion = "-0.4*cos(PI*t/2)^2"
+[joints.joint_a.actuator]
+ratio = {ACT_N}
+efficiency = [{ACT_ETA_D}, {ACT_ETA_B}]
+rotor_inertia = 2e-6
+gear_inertia = 1e-6
+viscous = {ACT_CV}
+coulomb = {ACT_CC}
+kt = {ACT_KT}
+resistance = {ACT_R}
+peak_torque = 0.1
+rated_torque = 0.04
+no_load_speed = 400.0
+[joints.joint_b]
+motion = "1.2 - 8*t^3"
+[[loads]]
+link = "gripper_d"
+force = [2.0, -3.0, 4.0]
+[log]
+enabled = false
+"#
+    )
+}
+
+/// The motor's side by hand, from the joint's effort τ, velocity q̇ and acceleration q̈ (the
+/// formulas of `kinetostat::actuator`'s module docs, no joint-side friction): (ω, τ_m, I, I²R,
+/// τ_m ω, τ_out, driving).
+fn motor_by_hand(tau: f64, qd: f64, qdd: f64) -> [f64; 7] {
+    let sign = |x: f64| {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
+    let w = ACT_N * qd;
+    let out = tau;
+    let driving = out * qd >= 0.0;
+    let load = if driving {
+        out / (ACT_N * ACT_ETA_D)
+    } else {
+        out * ACT_ETA_B / ACT_N
+    };
+    let tm = load + ACT_J * ACT_N * qdd + (ACT_CV * w + ACT_CC * sign(w));
+    let i = tm / ACT_KT;
+    [
+        w,
+        tm,
+        i,
+        i * i * ACT_R,
+        tm * w,
+        out,
+        f64::from(u8::from(driving)),
+    ]
+}
+
+/// `/actuator/joint_a` of the seed arm with a motor on joint A (dt = 1e-3 s over 1.5 s, every
+/// step logged): one `actuator.Actuator` message per logged instant, each field equal to the
+/// motor's numbers worked out by hand from the same instant's `/joint_states` (velocity,
+/// acceleration, effort of joint_a) to 1e-9 relative, the friction 0 (a prescribed joint);
+/// no channel for the joints without an actuator; the layout plots the motor torque. With a
+/// lead screw on the prismatic joint B as well (no k_t), `/actuator/joint_b` is a
+/// `linearactuator.LinearActuator` (joint side in N) without current or copper loss, its
+/// values by hand likewise. A run without actuators has no `/actuator/` channel and no
+/// actuator schema.
+#[test]
+fn actuator_channels_hold_the_motor_side() {
+    use kinetostat::scenario_file::{RobotSource, ScenarioFile};
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let f = ScenarioFile::parse(
+        &actuated_seed_scenario(1e-3, 1.5),
+        "actuator.toml",
+        Some(&robots),
+        RobotSource::Files,
+    )
+    .unwrap_or_else(|e| panic!("the actuator scenario reads: {e}"));
+    let ja = f.model.joint_index("joint_a").expect("joint_a");
+    let a = f.scenario.actuators[ja]
+        .as_ref()
+        .expect("joint_a's actuator");
+    assert_eq!(a.joint_friction, 0.0, "no joint-side friction in this case");
+    let path = tmp_path("actuator");
+    run_logged(&f.model, &f.scenario, &path, None, None)
+        .unwrap_or_else(|e| panic!("the actuator run with a log failed: {e}"));
+    let bytes = std::fs::read(&path).unwrap();
+    let s = summary(&bytes);
+    let desc = descriptors(&s);
+
+    // The channels: one for joint_a, none for the others; its schema and fields.
+    let actuator_topics: Vec<&str> = s
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .filter(|t| t.starts_with("/actuator/"))
+        .collect();
+    assert_eq!(actuator_topics, ["/actuator/joint_a"], "actuator channels");
+    let ch = s
+        .channels
+        .values()
+        .find(|c| c.topic == "/actuator/joint_a")
+        .unwrap();
+    assert_eq!(ch.message_encoding, "protobuf");
+    let sch = ch.schema.as_ref().expect("a schema");
+    assert_eq!(sch.name, "actuator.Actuator");
+    let own = km::Actuator::get_schema().expect("a protobuf type has a schema");
+    assert!(
+        sch.data.as_ref() == own.data.as_ref(),
+        "the derive's schema"
+    );
+    assert_eq!(
+        shape(&descriptor(sch)),
+        "{copper_loss_w: double, current_a: double, friction_nm: double, output_nm: double, \
+         power_w: double, speed_rad_s: double, torque_nm: double}"
+    );
+    assert_eq!(
+        s.schemas
+            .values()
+            .filter(|x| x.name.ends_with("ctuator"))
+            .count(),
+        1,
+        "one actuator schema (no prismatic joint has an actuator)"
+    );
+
+    // Every value against the hand formulas on the same instant's joint state.
+    let msgs = messages(&bytes);
+    let topics = by_topic(&msgs);
+    let states = &topics["/joint_states"];
+    let motors = &topics["/actuator/joint_a"];
+    assert_eq!(states.len(), 1501, "every step of 1.5 s at 1 ms is logged");
+    assert_eq!(
+        motors.iter().map(|m| m.log_time).collect::<Vec<_>>(),
+        states.iter().map(|m| m.log_time).collect::<Vec<_>>(),
+        "one /actuator/joint_a message per logged instant"
+    );
+    let names = [
+        "speed_rad_s",
+        "torque_nm",
+        "current_a",
+        "copper_loss_w",
+        "power_w",
+        "output_nm",
+    ];
+    let mut worst = [0.0f64; 6];
+    let (mut driving, mut back) = (0, 0);
+    for (ms, mm) in states.iter().zip(motors.iter()) {
+        let at = format!("/actuator/joint_a at {} ns", mm.log_time);
+        let js = decode_pb(
+            &desc[&ms.channel.schema.as_ref().unwrap().id],
+            &ms.data,
+            &at,
+        );
+        let joint = list_of(&js, "joints", &at)[ja]
+            .as_message()
+            .expect("a joint is a message")
+            .clone();
+        assert_eq!(str_of(&joint, "name", &at), "joint_a");
+        let (qd, qdd, tau) = (
+            f64_of(&joint, "velocity", &at),
+            f64_of(&joint, "acceleration", &at),
+            f64_of(&joint, "effort", &at),
+        );
+        let want = motor_by_hand(tau, qd, qdd);
+        if want[6] == 1.0 {
+            driving += 1;
+        } else {
+            back += 1;
+        }
+        let m = decode_pb(&desc[&sch.id], &mm.data, &at);
+        for (k, name) in names.iter().enumerate() {
+            // (Presence is tracked for the optional fields only; proto3 reads a zero double
+            // of the others as unset.)
+            if matches!(*name, "current_a" | "copper_loss_w") {
+                assert!(
+                    m.has_field_by_name(name),
+                    "{at}: {name} is absent (k_t and R are given)"
+                );
+            }
+            let got = f64_of(&m, name, &at);
+            let rel = (got - want[k]).abs() / want[k].abs().max(1e-12);
+            worst[k] = worst[k].max(rel);
+            assert!(
+                rel <= 1e-9,
+                "{at}: {name} = {got:e}, by hand {:e} (relative {rel:e})",
+                want[k]
+            );
+        }
+        assert_eq!(
+            f64_of(&m, "friction_nm", &at),
+            0.0,
+            "{at}: no Coulomb friction force on a prescribed joint"
+        );
+    }
+    println!(
+        "/actuator/joint_a: {} messages, {driving} driving and {back} back-driven instants; \
+         worst relative differences from the hand formulas {:?}",
+        motors.len(),
+        names.iter().zip(worst).collect::<Vec<_>>()
+    );
+    assert!(
+        driving > 100 && back > 100,
+        "both directions of power flow ({driving} driving, {back} back-driven)"
+    );
+
+    // The layout plots the motor torque, and every one of its paths resolves in the file.
+    let layout_text = std::fs::read_to_string(kinetostat::layout::layout_path(&path)).unwrap();
+    assert!(
+        layout_text.contains("\"/actuator/joint_a.torque_nm\""),
+        "the layout plots /actuator/joint_a.torque_nm"
+    );
+    check_layout(
+        &serde_json::from_str(&layout_text).unwrap(),
+        &bytes,
+        "actuator run",
+    );
+
+    // A prismatic joint's actuator (joint_b, a lead screw of 10 mm, 2π/0.01 rad/m, no k_t):
+    // `linearactuator.LinearActuator`, the joint side in N, no current or copper loss.
+    let lead = 2.0 * PI / 0.01;
+    let text = actuated_seed_scenario(1e-3, 0.1).replace(
+        "[[loads]]",
+        &format!("[joints.joint_b.actuator]\nratio = {lead}\nrotor_inertia = 1e-6\n[[loads]]"),
+    );
+    let f = ScenarioFile::parse(&text, "actuator.toml", Some(&robots), RobotSource::Files)
+        .unwrap_or_else(|e| panic!("the two-actuator scenario reads: {e}"));
+    let jb = f.model.joint_index("joint_b").expect("joint_b");
+    let both = tmp_path("actuator-linear");
+    run_logged(&f.model, &f.scenario, &both, None, None).unwrap();
+    let bbytes = std::fs::read(&both).unwrap();
+    let bs = summary(&bbytes);
+    let bdesc = descriptors(&bs);
+    let mut names: Vec<(&str, &str)> = bs
+        .channels
+        .values()
+        .filter(|c| c.topic.starts_with("/actuator/"))
+        .map(|c| (c.topic.as_str(), c.schema.as_ref().unwrap().name.as_str()))
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            ("/actuator/joint_a", "actuator.Actuator"),
+            ("/actuator/joint_b", "linearactuator.LinearActuator")
+        ]
+    );
+    let bmsgs = messages(&bbytes);
+    let btopics = by_topic(&bmsgs);
+    let (states, linear) = (&btopics["/joint_states"], &btopics["/actuator/joint_b"]);
+    assert_eq!(linear.len(), states.len(), "one message per logged instant");
+    let lsid = linear[0].channel.schema.as_ref().unwrap().id;
+    assert_eq!(
+        shape(&bdesc[&lsid]),
+        "{copper_loss_w: double, current_a: double, friction_n: double, output_n: double, \
+         power_w: double, speed_rad_s: double, torque_nm: double}"
+    );
+    for (ms, mm) in states.iter().zip(linear.iter()) {
+        let at = format!("/actuator/joint_b at {} ns", mm.log_time);
+        let js = decode_pb(
+            &bdesc[&ms.channel.schema.as_ref().unwrap().id],
+            &ms.data,
+            &at,
+        );
+        let joint = list_of(&js, "joints", &at)[jb]
+            .as_message()
+            .unwrap()
+            .clone();
+        let (qd, qdd, tau) = (
+            f64_of(&joint, "velocity", &at),
+            f64_of(&joint, "acceleration", &at),
+            f64_of(&joint, "effort", &at),
+        );
+        // Efficiency 1, no friction: τ_m = F/N + J N s̈.
+        let (w, tm) = (lead * qd, tau / lead + 1e-6 * lead * qdd);
+        let m = decode_pb(&bdesc[&lsid], &mm.data, &at);
+        for (name, want) in [
+            ("speed_rad_s", w),
+            ("torque_nm", tm),
+            ("power_w", tm * w),
+            ("output_n", tau),
+        ] {
+            let got = f64_of(&m, name, &at);
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1e-12),
+                "{at}: {name} = {got:e}, by hand {want:e}"
+            );
+        }
+        assert_eq!(f64_of(&m, "friction_n", &at), 0.0, "{at}: friction_n");
+        for name in ["current_a", "copper_loss_w"] {
+            assert!(
+                !m.has_field_by_name(name),
+                "{at}: {name} is written, but k_t is not given"
+            );
+        }
+    }
+
+    // A run without actuators: no actuator channel, no actuator schema.
+    let (model, sc) = seed_case(1e-3, 0.1);
+    let plain = tmp_path("no-actuator");
+    run_logged(&model, &sc, &plain, None, None).unwrap();
+    let pbytes = std::fs::read(&plain).unwrap();
+    let ps = summary(&pbytes);
+    assert!(
+        ps.channels
+            .values()
+            .all(|c| !c.topic.starts_with("/actuator")),
+        "a run without actuators has no /actuator/ channel"
+    );
+    assert!(
+        ps.schemas.values().all(|x| !x.name.contains("ctuator")),
+        "nor an actuator schema"
+    );
+    assert!(
+        !std::fs::read_to_string(kinetostat::layout::layout_path(&plain))
+            .unwrap()
+            .contains("/actuator/")
+    );
+    cleanup(&[&path, &both, &plain]);
+}

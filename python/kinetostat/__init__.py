@@ -14,6 +14,13 @@ The wrench convention is the library's: the force and moment the parent link exe
 child link through the joint, the moment about the joint frame's origin, in the joint frame's
 axes (``wrench``) and in world axes (``wrench_world``); the last axis of a wrench array is
 (fx, fy, fz, mx, my, mz) in N and N*m. Joint arrays follow ``model.joints``' order.
+
+A joint with an actuator (a ``[joints.NAME.actuator]`` table of a scenario file: a gearbox and
+a motor) has its motor's side at every instant, as the log's ``/actuator/<joint>`` channel:
+
+    >>> a = run.joint("joint_a")
+    >>> a.motor_torque, a.motor_speed, a.motor_current   # N*m, rad/s, A (None without one)
+    >>> run.motors["joint_a"]["copper_loss"]             # the same arrays, by joint and name
 """
 
 from __future__ import annotations
@@ -34,6 +41,7 @@ __all__ = [
     "Scenario",
     "Run",
     "JointView",
+    "MOTOR_FIELDS",
     "simulate",
     "sweep",
     "SweepResult",
@@ -55,6 +63,24 @@ class JointView:
     wrench_world: np.ndarray
     reference_actuation: Optional[np.ndarray]
     reference_wrench: Optional[np.ndarray]
+    #: The Coulomb friction's generalized force on the joint (N*m or N): its actuator's
+    #: friction on a free joint, 0 elsewhere.
+    friction: Optional[np.ndarray] = None
+    #: The motor's side of a joint with an actuator (None for a joint without one), one value
+    #: per instant: speed omega = N qd (rad/s), torque tau_m (N*m), current tau_m/k_t (A),
+    #: copper loss I^2 R (W) -- NaN where k_t (and R) are not given --, mechanical power
+    #: tau_m omega (W), and the gearbox's output torque on the joint (N*m, or N).
+    motor_speed: Optional[np.ndarray] = None
+    motor_torque: Optional[np.ndarray] = None
+    motor_current: Optional[np.ndarray] = None
+    motor_copper_loss: Optional[np.ndarray] = None
+    motor_power: Optional[np.ndarray] = None
+    motor_output: Optional[np.ndarray] = None
+
+
+#: The names of a motor's arrays in ``Run.motors[joint]`` (and, prefixed ``motor_``, of a
+#: :class:`JointView`'s attributes).
+MOTOR_FIELDS = ("speed", "torque", "current", "copper_loss", "power", "output")
 
 
 class Run:
@@ -65,6 +91,14 @@ class Run:
     form, Newton-Euler, or forward dynamics): ``reference_actuation``, ``reference_wrench``
     and their differences ``actuation_error`` and ``wrench_error`` (simulated minus reference);
     for runs with free joints also ``reference_q`` and ``reference_qd``.
+
+    Actuators: ``friction`` (N x joints), the Coulomb friction's generalized force on a free
+    joint with an actuator (N*m or N; 0 on the other joints), and ``motors``, per joint with an
+    actuator (by name, in model order) a dict of arrays (N) over :data:`MOTOR_FIELDS`:
+    ``speed`` (rad/s), ``torque`` (N*m), ``current`` (A), ``copper_loss`` (W), ``power``
+    (tau_m omega, W), ``output`` (the gearbox's output torque on the joint, N*m or N); the
+    current and copper loss are NaN where k_t (and R) are not given. ``motors`` is empty for a
+    run without actuators. :meth:`joint` gives the same arrays as ``motor_<field>``.
     """
 
     def __init__(
@@ -89,6 +123,8 @@ class Run:
         self.reference_wrench: Optional[np.ndarray] = arrays.get("reference_wrench")
         self.reference_q: Optional[np.ndarray] = arrays.get("reference_q")
         self.reference_qd: Optional[np.ndarray] = arrays.get("reference_qd")
+        self.friction: np.ndarray = arrays["friction"]
+        self.motors: Dict[str, Dict[str, np.ndarray]] = dict(arrays["motors"])
         self.actuation_error = (
             None if self.reference_actuation is None else self.actuation - self.reference_actuation
         )
@@ -121,6 +157,8 @@ class Run:
             ) from None
         ra = self.reference_actuation
         rw = self.reference_wrench
+        motor = self.motors.get(name)
+        motor_arrays = {f"motor_{f}": None if motor is None else motor[f] for f in MOTOR_FIELDS}
         return JointView(
             name=name,
             index=j,
@@ -133,11 +171,14 @@ class Run:
             wrench_world=self.wrench_world[:, j, :],
             reference_actuation=None if ra is None else ra[:, j],
             reference_wrench=None if rw is None else rw[:, j, :],
+            friction=self.friction[:, j],
+            **motor_arrays,
         )
 
     def to_pandas(self):
         """A pandas DataFrame, one row per instant, columns ``t`` and ``<joint>.<quantity>``
-        (q, qd, qdd, actuation, fx ... mz in joint axes, and the reference's actuation)."""
+        (q, qd, qdd, actuation, fx ... mz in joint axes, and the reference's actuation; for a
+        joint with an actuator also friction and motor_speed ... motor_output)."""
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the environment
@@ -153,6 +194,10 @@ class Run:
                 cols[f"{name}.{c}"] = self.wrench[:, j, k]
             if self.reference_actuation is not None:
                 cols[f"{name}.reference_actuation"] = self.reference_actuation[:, j]
+            if name in self.motors:
+                cols[f"{name}.friction"] = self.friction[:, j]
+                for f in MOTOR_FIELDS:
+                    cols[f"{name}.motor_{f}"] = self.motors[name][f]
         return pd.DataFrame(cols)
 
     def write_mcap(self, path: "os.PathLike[str] | str") -> str:

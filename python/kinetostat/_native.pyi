@@ -81,7 +81,13 @@ class Scenario:
     ) -> None:
         """A force (N) and torque (N·m) at a point of a link (link frame, m)."""
 
-def run(scenario: Scenario, log: Optional[str] = None, at: Optional[List[float]] = None) -> Dict[str, Any]: ...
+def run(scenario: Scenario, log: Optional[str] = None, at: Optional[List[float]] = None) -> Dict[str, Any]:
+    """The run's arrays ("t", "q", "qd", "qdd", "actuation", "wrench", "wrench_world", the
+    reference's where there is one), "friction" (instants x joints: the Coulomb friction's
+    generalized force on a free joint with an actuator, N*m or N, 0 elsewhere), "motors" (per
+    joint with an actuator, by name: a dict of 1-D arrays over the instants, "speed" rad/s,
+    "torque" N*m, "current" A, "copper_loss" W -- NaN where k_t (and R) are not given --,
+    "power" W, "output" N*m or N), "report" (JSON text) and "log" (the MCAP path or None)."""
 def sweep_file(file: str, jobs: Optional[int] = None, indices: Optional[List[int]] = None) -> Tuple[str, str, int]: ...
 def merge_sweep(parts: List[str]) -> Tuple[str, str]: ...
 def sweep_size(file: str) -> int: ...

@@ -421,7 +421,24 @@ struct Gathered {
     ref_wrench: Vec<f64>,
     ref_q: Vec<f64>,
     ref_qd: Vec<f64>,
+    /// Per joint: the Coulomb friction's generalized force of a free joint with an actuator.
+    friction: Vec<f64>,
+    /// The joints with an actuator, in model order.
+    actuated: Vec<usize>,
+    /// Per joint with an actuator: its motor's [`MOTOR_FIELDS`] at every instant (NaN where
+    /// the instant has no motor point, or a current or copper loss is not given).
+    motors: Vec<[Vec<f64>; 6]>,
 }
+
+/// The names of a motor's arrays, in the order `Gathered::motors` holds them.
+const MOTOR_FIELDS: [&str; 6] = [
+    "speed",
+    "torque",
+    "current",
+    "copper_loss",
+    "power",
+    "output",
+];
 
 fn six(w: &JointWrench, world: bool) -> [f64; 6] {
     let (f, m) = if world {
@@ -433,8 +450,12 @@ fn six(w: &JointWrench, world: bool) -> [f64; 6] {
 }
 
 impl Gathered {
-    fn with_capacity(instants: usize, joints: usize) -> Gathered {
+    fn with_capacity(instants: usize, joints: usize, actuated: Vec<usize>) -> Gathered {
         let per = instants * joints;
+        let motors = actuated
+            .iter()
+            .map(|_| std::array::from_fn(|_| Vec::with_capacity(instants)))
+            .collect();
         Gathered {
             t: Vec::with_capacity(instants),
             q: Vec::with_capacity(per),
@@ -447,6 +468,9 @@ impl Gathered {
             ref_wrench: Vec::with_capacity(6 * per),
             ref_q: Vec::new(),
             ref_qd: Vec::new(),
+            friction: Vec::with_capacity(per),
+            actuated,
+            motors,
         }
     }
 
@@ -464,6 +488,26 @@ impl Gathered {
             self.actuation.push(w.actuation);
             self.wrench.extend(six(w, false));
             self.wrench_world.extend(six(w, true));
+        }
+        for j in 0..r.joints.len() {
+            self.friction
+                .push(r.friction.get(j).copied().unwrap_or(0.0));
+        }
+        for (&j, arrays) in self.actuated.iter().zip(&mut self.motors) {
+            let values = match r.motors.get(j) {
+                Some(Some(m)) => [
+                    m.speed,
+                    m.torque,
+                    m.current.unwrap_or(f64::NAN),
+                    m.copper_loss.unwrap_or(f64::NAN),
+                    m.power,
+                    m.output,
+                ],
+                _ => [f64::NAN; 6],
+            };
+            for (a, v) in arrays.iter_mut().zip(values) {
+                a.push(v);
+            }
         }
         if let Some(refw) = refw {
             for w in refw {
@@ -483,6 +527,12 @@ impl Gathered {
 /// Runs `scenario` (on its model; `model`, where given, must be the scenario's) and returns
 /// the run's arrays, its report as JSON text, and where the log went. The GIL is released while
 /// the run steps.
+///
+/// Besides the joint arrays: `friction` (instants × joints, the Coulomb friction's generalized
+/// force on a free joint with an actuator, 0 elsewhere) and `motors`, a dict with one entry per
+/// joint with an actuator (by name), itself a dict of 1-D arrays over the instants: `speed`
+/// (rad/s), `torque` (N·m), `current` (A), `copper_loss` (W), `power` (W), `output` (N·m or N),
+/// NaN where not given (a current without k_t, a copper loss without k_t or R).
 #[pyfunction]
 #[pyo3(signature = (scenario, log = None, at = None))]
 fn run<'py>(
@@ -492,6 +542,7 @@ fn run<'py>(
     at: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = scenario.model.clone();
+    let model_names: Vec<String> = model.joints.iter().map(|j| j.name.clone()).collect();
     let mut s = scenario.inner.clone();
     apply_mimics(&model, &mut s, "scenario").map_err(err)?;
     s.validate(&model).map_err(err)?;
@@ -500,8 +551,11 @@ fn run<'py>(
     let package_paths = scenario.package_paths.clone();
     // Room for every instant up front: no reallocation while the run steps.
     let instants = s.num_steps() + 1;
+    let actuated: Vec<usize> = (0..nj)
+        .filter(|&j| matches!(s.actuators.get(j), Some(Some(_))))
+        .collect();
     let (report, gathered) = py.allow_threads(move || {
-        let gathered = RefCell::new(Gathered::with_capacity(instants, nj));
+        let gathered = RefCell::new(Gathered::with_capacity(instants, nj, actuated));
         let observe = |r: &StepResult, refw: Option<&[JointWrench]>, m: Option<&[JointState]>| {
             gathered.borrow_mut().record(r, refw, m);
         };
@@ -550,6 +604,17 @@ fn run<'py>(
         d.set_item("reference_q", arr(gathered.ref_q).reshape(shape2)?)?;
         d.set_item("reference_qd", arr(gathered.ref_qd).reshape(shape2)?)?;
     }
+    d.set_item("friction", arr(gathered.friction).reshape(shape2)?)?;
+    // Per joint with an actuator (by name): its motor's arrays, one value per instant.
+    let motors = PyDict::new(py);
+    for (&j, arrays) in gathered.actuated.iter().zip(gathered.motors) {
+        let m = PyDict::new(py);
+        for (name, a) in MOTOR_FIELDS.iter().zip(arrays) {
+            m.set_item(*name, arr(a))?;
+        }
+        motors.set_item(&model_names[j], m)?;
+    }
+    d.set_item("motors", motors)?;
     d.set_item("report", json)?;
     d.set_item("log", summary.map(|s| s.path))?;
     Ok(d)

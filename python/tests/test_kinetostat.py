@@ -258,3 +258,111 @@ def test_free_joints_carry_the_reference_motion():
     pivot = run.joints.index("pivot")
     assert sc.drives[pivot] == "effort"
     assert np.abs(run.q[:, pivot] - run.reference_q[:, pivot]).max() < 1e-8
+
+
+# The seed arm with a gearbox and motor on joint A (the scenario of tests/actuators.rs).
+ACT = dict(N=50.0, eta_d=0.9, eta_b=0.8, J=2e-6 + 1e-6, cv=1e-5, cc=1e-3, kt=0.05, R=1.5)
+
+
+def actuated_seed(tmp_path, kt=True, duration=1.5):
+    a = ACT
+    electrical = f"kt = {a['kt']}\nresistance = {a['R']}\n" if kt else ""
+    text = f"""robot = "{(ROBOTS / 'three_member.urdf').as_posix()}"
+dt = 1e-3
+duration = {duration}
+limits = "warn"
+[joints.joint_a]
+motion = "-0.4*cos(PI*t/2)^2"
+[joints.joint_a.actuator]
+ratio = {a['N']}
+efficiency = [{a['eta_d']}, {a['eta_b']}]
+rotor_inertia = 2e-6
+gear_inertia = 1e-6
+viscous = {a['cv']}
+coulomb = {a['cc']}
+{electrical}peak_torque = 0.1
+rated_torque = 0.04
+no_load_speed = 400.0
+[joints.joint_b]
+motion = "1.2 - 8*t^3"
+[[loads]]
+link = "gripper_d"
+force = [2.0, -3.0, 4.0]
+[log]
+enabled = false
+"""
+    path = tmp_path / ("actuator.toml" if kt else "actuator_no_kt.toml")
+    path.write_text(text)
+    sc = ks.Scenario.from_toml(str(path))
+    return sc, ks.simulate(None, sc)
+
+
+def motor_by_hand(tau, qd, qdd):
+    """The motor's side from the joint's effort, velocity and acceleration (the formulas of
+    kinetostat::actuator's module docs; no joint-side friction here)."""
+    a = ACT
+    w = a["N"] * qd
+    out = tau
+    driving = out * qd >= 0.0
+    load = np.where(driving, out / (a["N"] * a["eta_d"]), out * a["eta_b"] / a["N"])
+    tm = load + a["J"] * a["N"] * qdd + (a["cv"] * w + a["cc"] * np.sign(w))
+    i = tm / a["kt"]
+    return dict(
+        speed=w,
+        torque=tm,
+        current=i,
+        copper_loss=i * i * a["R"],
+        power=tm * w,
+        output=out,
+    ), driving
+
+
+def test_motor_arrays_follow_the_hand_formulas(tmp_path):
+    """The motor arrays of joint A equal the hand formulas on the run's own joint arrays
+    (qd, qdd, actuation) to 1e-9 relative, over 1.5 s in which the power flows both ways
+    through the gearbox; the friction is 0 on every (prescribed) joint; a joint without an
+    actuator has no motor arrays."""
+    _, run = actuated_seed(tmp_path)
+    n = len(run.t)
+    assert n == 1501
+    assert list(run.motors) == ["joint_a"]
+    assert run.friction.shape == (n, 4) and run.friction.dtype == np.float64
+    assert np.all(run.friction == 0.0)
+    a = run.joint("joint_a")
+    want, driving = motor_by_hand(a.actuation, a.qd, a.qdd)
+    assert driving.sum() > 100 and (~driving).sum() > 100
+    worst = {}
+    for f in ks.MOTOR_FIELDS:
+        got = getattr(a, f"motor_{f}")
+        assert got is run.motors["joint_a"][f]
+        assert got.shape == (n,) and got.dtype == np.float64, f
+        assert np.all(np.isfinite(got)), f
+        rel = np.abs(got - want[f]) / np.maximum(np.abs(want[f]), 1e-12)
+        worst[f] = rel.max()
+        assert worst[f] <= 1e-9, (f, worst[f])
+    print("worst relative differences:", worst)
+    assert np.array_equal(a.friction, run.friction[:, a.index])
+    b = run.joint("joint_b")
+    for f in ks.MOTOR_FIELDS:
+        assert getattr(b, f"motor_{f}") is None
+    df = run.to_pandas()
+    assert np.array_equal(df["joint_a.motor_torque"].to_numpy(), a.motor_torque)
+    assert "joint_b.motor_torque" not in df
+
+
+def test_current_and_copper_loss_are_nan_without_kt(tmp_path):
+    """Without k_t and R the current and copper loss are NaN; the mechanical numbers stay."""
+    _, run = actuated_seed(tmp_path, kt=False, duration=0.1)
+    m = run.motors["joint_a"]
+    assert np.all(np.isnan(m["current"])) and np.all(np.isnan(m["copper_loss"]))
+    a = run.joint("joint_a")
+    want, _ = motor_by_hand(a.actuation, a.qd, a.qdd)
+    for f in ("speed", "torque", "power", "output"):
+        assert np.allclose(m[f], want[f], rtol=1e-9, atol=0.0), f
+
+
+def test_a_run_without_actuators_has_no_motor_arrays():
+    _, run = seed_run()
+    assert run.motors == {}
+    assert run.friction.shape == run.q.shape and np.all(run.friction == 0.0)
+    assert run.joint("joint_a").motor_torque is None
