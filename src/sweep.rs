@@ -26,7 +26,15 @@
 //! #                                    # or "z") of a joint's <origin xyz> to the value (m)
 //! # parameter = "joint_offset"         # the same component, moved by the value from the URDF's
 //! #                                    # (m; 0 is the robot as built)
+//! # parameter = "gear_ratio"           # the ratio N of a joint's actuator (joint = "...")
+//! # parameter = "motor"                # a joint's actuator from catalogue entries (joint =
+//! #                                    # "...", values = ["flat45", "flat60"]): the base
+//! #                                    # table's own keys still override the entry's
 //! ```
+//!
+//! After the runs, [`SweepResult::best`] gives per joint with an actuator the run that passes
+//! every verdict of that actuator with the largest smallest margin (or, where none passes, the
+//! run closest to passing, marked infeasible).
 //!
 //! The grid is the full Cartesian product, the first `[[vary]]` varying slowest. Each run is
 //! independent and deterministic, so a parallel sweep gives the same rows as a serial one. A run
@@ -63,8 +71,9 @@ struct VarySpec {
     point: Option<[f64; 3]>,
     #[serde(default)]
     axis: Option<String>,
+    /// Numbers, or (for `motor`) catalogue entries' names.
     #[serde(default)]
-    values: Option<Vec<f64>>,
+    values: Option<Vec<toml::Value>>,
     #[serde(default)]
     from: Option<f64>,
     #[serde(default)]
@@ -102,6 +111,15 @@ pub enum Parameter {
     JointOffset { joint: usize, axis: usize },
     /// The gear ratio of the joint's actuator (the base scenario gives the actuator).
     GearRatio { joint: usize },
+    /// The joint's actuator from a catalogue entry: value k (0, 1, …) gives the joint the k-th
+    /// of `entries`, each the entry's name and the actuator it gives the joint (the base
+    /// scenario's own actuator keys over the entry's, as [`ScenarioFile::actuator_from`]
+    /// resolves them). It is applied before a `gear_ratio` of the same joint, whatever the
+    /// tables' order, so the two combine.
+    Motor {
+        joint: usize,
+        entries: Vec<(String, crate::actuator::Actuator)>,
+    },
 }
 
 /// One swept parameter and its values.
@@ -224,6 +242,11 @@ pub struct Row {
     /// The run's sizing report (absent for a failed run).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sizing: Option<Sizing>,
+    /// Per parameter, the name its value stands for where the values are names (a `motor`
+    /// parameter's catalogue entry, whose `values` entry is then its 0-based position in the
+    /// list), else `null`; empty when no parameter has names.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<Option<String>>,
     /// With `check_reference`: the largest |simulated − reference| actuation error over the
     /// run, relative to the largest |reference actuation| of that joint (for a free joint, to its
     /// largest load: see [`crate::report::JointError::relative_actuation`]), worst joint.
@@ -254,7 +277,20 @@ pub const MAX_RUNS: usize = 1_000_000;
 
 fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
     let values = match (&v.values, v.from, v.to, v.steps) {
-        (Some(list), None, None, None) => list.clone(),
+        (Some(list), None, None, None) => list
+            .iter()
+            .map(|x| match x {
+                toml::Value::Float(f) => Ok(*f),
+                toml::Value::Integer(i) => Ok(*i as f64),
+                other => Err(Error::scenario(
+                    ctx,
+                    format!(
+                        "value {other} is not a number (parameter \"{}\" takes numbers; only \"motor\" takes catalogue entries' names)",
+                        v.parameter
+                    ),
+                )),
+            })
+            .collect::<Result<Vec<f64>>>()?,
         (None, Some(a), Some(b), Some(n)) => {
             if n == 0 {
                 return Err(Error::scenario(ctx, "steps must be at least 1"));
@@ -301,6 +337,43 @@ fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
     Ok(values)
 }
 
+/// The catalogue entries' names a `motor` parameter lists: `values = ["A", "B"]`, each once.
+fn names_of(v: &VarySpec, ctx: &str) -> Result<Vec<String>> {
+    let Some(list) = (v.from.is_none() && v.to.is_none() && v.steps.is_none())
+        .then_some(v.values.as_ref())
+        .flatten()
+    else {
+        return Err(Error::scenario(
+            ctx,
+            "parameter \"motor\" takes values = [\"ENTRY\", ...], a list of the actuator catalogue's entries, not a range",
+        ));
+    };
+    if list.is_empty() {
+        return Err(Error::scenario(ctx, "has no values"));
+    }
+    let mut names: Vec<String> = Vec::new();
+    for x in list {
+        match x {
+            toml::Value::String(n) if names.contains(n) => {
+                return Err(Error::scenario(
+                    ctx,
+                    format!("parameter \"motor\" lists entry \"{n}\" twice"),
+                ));
+            }
+            toml::Value::String(n) => names.push(n.clone()),
+            other => {
+                return Err(Error::scenario(
+                    ctx,
+                    format!(
+                        "value {other} is not a catalogue entry's name: parameter \"motor\" takes values = [\"ENTRY\", ...]"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(names)
+}
+
 impl SweepFile {
     /// Reads a sweep file and its base scenario.
     pub fn read(path: &Path) -> Result<SweepFile> {
@@ -321,10 +394,11 @@ impl SweepFile {
             )
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let base = ScenarioFile::read_with(&dir.join(&spec.scenario), inertia)?;
+        let base_path = dir.join(&spec.scenario);
+        let base = ScenarioFile::read_with(&base_path, inertia)?;
         let sweep = Sweep::new(
-            base.model,
-            base.scenario,
+            base,
+            &base_path.display().to_string(),
             &spec.vary,
             spec.check_reference.unwrap_or(false),
             &name,
@@ -345,13 +419,15 @@ impl SweepFile {
 }
 
 impl Sweep {
+    /// The sweep of a base scenario file (`base_name` names it in messages).
     fn new(
-        model: Model,
-        scenario: Scenario,
+        base: ScenarioFile,
+        base_name: &str,
         specs: &[VarySpec],
         check_reference: bool,
         source: &str,
     ) -> Result<Sweep> {
+        let (model, scenario) = (&base.model, &base.scenario);
         let mut vary = Vec::new();
         for (k, v) in specs.iter().enumerate() {
             let ctx = format!("{source}: [[vary]] #{}", k + 1);
@@ -361,12 +437,12 @@ impl Sweep {
                 "load_scale" => &["load"],
                 "link_mass" => &["link"],
                 "joint_origin" | "joint_offset" => &["joint", "axis"],
-                "gear_ratio" => &["joint"],
+                "gear_ratio" | "motor" => &["joint"],
                 other => {
                     return Err(Error::scenario(
                         &ctx,
                         format!(
-                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_origin\", \"joint_offset\", \"gear_ratio\""
+                            "parameter \"{other}\" is not one of \"payload\", \"time_scale\", \"load_scale\", \"link_mass\", \"joint_origin\", \"joint_offset\", \"gear_ratio\", \"motor\""
                         ),
                     ));
                 }
@@ -386,7 +462,12 @@ impl Sweep {
                     ));
                 }
             }
-            let values = values_of(v, &ctx)?;
+            // A motor's values are its entries' positions in the list, set below.
+            let mut values = if v.parameter == "motor" {
+                Vec::new()
+            } else {
+                values_of(v, &ctx)?
+            };
             let need = |what: &Option<String>, key: &str| {
                 what.clone().ok_or_else(|| {
                     Error::scenario(
@@ -487,6 +568,56 @@ impl Sweep {
                         format!("gear_ratio({jname})"),
                     )
                 }
+                "motor" => {
+                    let jname = need(&v.joint, "joint")?;
+                    let joint = model.require_joint(&jname, &ctx)?;
+                    if scenario.actuators.get(joint).is_none_or(|a| a.is_none()) {
+                        return Err(Error::scenario(
+                            &ctx,
+                            format!(
+                                "joint \"{jname}\" has no actuator in the base scenario: give it [joints.{jname}.actuator] (or actuator = \"ENTRY\"), whose entry each row replaces"
+                            ),
+                        ));
+                    }
+                    let names = names_of(v, &ctx)?;
+                    let cat = &base.catalogue;
+                    if cat.entries.is_empty() {
+                        return Err(Error::scenario(
+                            &ctx,
+                            format!(
+                                "parameter \"motor\" takes catalogue entries ({}), but the base scenario {base_name} gives no actuator catalogue: give it actuators = \"catalogue.toml\" or [actuators.NAME] tables",
+                                names
+                                    .iter()
+                                    .map(|n| format!("\"{n}\""))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ));
+                    }
+                    let mut entries = Vec::new();
+                    for n in &names {
+                        if !cat.entries.contains_key(n) {
+                            let known: Vec<&str> = cat.entries.keys().map(String::as_str).collect();
+                            return Err(Error::scenario(
+                                &ctx,
+                                format!(
+                                    "parameter \"motor\": \"{n}\" is not an entry of the actuator catalogue {}; its entries are {}",
+                                    cat.source,
+                                    known.join(", ")
+                                ),
+                            ));
+                        }
+                        let at = format!(
+                            "{ctx}: parameter \"motor\", entry \"{n}\" on joint \"{jname}\""
+                        );
+                        entries.push((n.clone(), base.actuator_from(joint, n, &at)?));
+                    }
+                    values = (0..entries.len()).map(|k| k as f64).collect();
+                    (
+                        Parameter::Motor { joint, entries },
+                        format!("motor({jname})"),
+                    )
+                }
                 _ => {
                     let jname = need(&v.joint, "joint")?;
                     let joint = model.require_joint(&jname, &ctx)?;
@@ -555,6 +686,9 @@ impl Sweep {
                         (Parameter::GearRatio { joint: x }, Parameter::GearRatio { joint: y }) => {
                             x == y
                         }
+                        (Parameter::Motor { joint: x, .. }, Parameter::Motor { joint: y, .. }) => {
+                            x == y
+                        }
                         _ => false,
                     };
                 if clash {
@@ -585,8 +719,8 @@ impl Sweep {
             }
         }
         Ok(Sweep {
-            model: Arc::new(model),
-            scenario,
+            model: Arc::new(base.model),
+            scenario: base.scenario,
             vary,
             check_reference,
             source: source.to_string(),
@@ -627,6 +761,14 @@ impl Sweep {
                 Parameter::GearRatio { joint } => {
                     scenario.actuators.get(*joint).is_some_and(|a| a.is_some())
                 }
+                // Each value names one of the entries by its position.
+                Parameter::Motor { joint, entries } => {
+                    scenario.actuators.get(*joint).is_some_and(|a| a.is_some())
+                        && v.values
+                            .iter()
+                            .all(|x| *x >= 0.0 && x.fract() == 0.0 && (*x as usize) < entries.len())
+                        && entries.iter().all(|(n, a)| a.validate(n).is_ok())
+                }
                 Parameter::TimeScale => !scenario
                     .drives
                     .iter()
@@ -636,7 +778,7 @@ impl Sweep {
                 return Err(Error::scenario(
                     &ctx,
                     format!(
-                        "{:?} does not apply to this model and scenario (an index out of range, a massless link, or a time scale with effort-driven joints)",
+                        "{:?} does not apply to this model and scenario (an index out of range, a massless link, a time scale with effort-driven joints, a gear ratio or motor of a joint without an actuator, or a motor value that is not an entry's position)",
                         v.parameter
                     ),
                 ));
@@ -672,24 +814,55 @@ impl Sweep {
         out
     }
 
+    /// Per parameter, the name value `values[k]` stands for where parameter k's values are
+    /// names (a `motor`'s catalogue entry), else `None`; empty when no parameter has names.
+    pub fn labels_at(&self, values: &[f64]) -> Vec<Option<String>> {
+        if !self
+            .vary
+            .iter()
+            .any(|v| matches!(v.parameter, Parameter::Motor { .. }))
+        {
+            return Vec::new();
+        }
+        self.vary
+            .iter()
+            .zip(values)
+            .map(|(v, x)| match &v.parameter {
+                Parameter::Motor { entries, .. } => entry_at(entries, *x).map(|e| e.0.clone()),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The model and scenario of one run. A link's mass is set (`link_mass`) before payloads
-    /// are added to it, whatever the order of the `[[vary]]` tables.
+    /// are added to it, and a joint's actuator taken from its `motor` entry before its
+    /// `gear_ratio` is set, whatever the order of the `[[vary]]` tables.
     pub fn instance(&self, values: &[f64]) -> Result<(Model, Scenario)> {
         let mut model = (*self.model).clone();
         let mut s = self.scenario.clone();
         let mut order: Vec<usize> = (0..self.vary.len()).collect();
-        order.sort_by_key(|&k| !matches!(self.vary[k].parameter, Parameter::LinkMass { .. }));
+        order.sort_by_key(|&k| {
+            !matches!(
+                self.vary[k].parameter,
+                Parameter::LinkMass { .. } | Parameter::Motor { .. }
+            )
+        });
+        let labels = self.labels_at(values);
+        let shown = |k: usize| match labels.get(k) {
+            Some(Some(name)) => name.clone(),
+            _ => short(values[k]),
+        };
         let at = || {
             self.vary
                 .iter()
-                .zip(values)
-                .map(|(v, x)| format!("{} = {}", v.name, short(*x)))
+                .enumerate()
+                .map(|(k, v)| format!("{} = {}", v.name, shown(k)))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         for k in order {
             let (v, x) = (&self.vary[k], values[k]);
-            let ctx = format!("{} = {}", v.name, short(x));
+            let ctx = format!("{} = {}", v.name, shown(k));
             match &v.parameter {
                 Parameter::Payload { link, point } => {
                     if x < 0.0 {
@@ -727,6 +900,20 @@ impl Sweep {
                     }
                     if let Some(Some(a)) = s.actuators.get_mut(*joint) {
                         a.ratio = x;
+                    }
+                }
+                Parameter::Motor { joint, entries } => {
+                    let Some((_, a)) = entry_at(entries, x) else {
+                        return Err(Error::scenario(
+                            ctx,
+                            format!(
+                                "is not the position (0 to {}) of one of the parameter's catalogue entries",
+                                entries.len().saturating_sub(1)
+                            ),
+                        ));
+                    };
+                    if let Some(slot) = s.actuators.get_mut(*joint) {
+                        *slot = Some(a.clone());
                     }
                 }
                 Parameter::TimeScale => {
@@ -769,12 +956,14 @@ impl Sweep {
 
     fn run_one(&self, index: usize, mcap_dir: Option<&Path>) -> Row {
         let values = self.values_at(index);
+        let labels = self.labels_at(&values);
         let failed = |e: Error| Row {
             index,
             values: values.clone(),
             status: RunStatus::Failed,
             error: Some(e.to_string()),
             sizing: None,
+            labels: labels.clone(),
             max_relative_error: None,
         };
         let (model, scenario) = match self.instance(&values) {
@@ -805,6 +994,7 @@ impl Sweep {
                     },
                     error: None,
                     sizing: Some(report.sizing),
+                    labels,
                     max_relative_error,
                 }
             }
@@ -875,6 +1065,16 @@ impl Sweep {
             shard: options.shard,
         })
     }
+}
+
+/// The entry a `motor` value stands for: its 0-based position in the list.
+fn entry_at(
+    entries: &[(String, crate::actuator::Actuator)],
+    x: f64,
+) -> Option<&(String, crate::actuator::Actuator)> {
+    (x >= 0.0 && x.fract() == 0.0)
+        .then(|| entries.get(x as usize))
+        .flatten()
 }
 
 /// Adds a point mass `m` at `p` (link frame) to a link: new mass, centre of mass and inertia
@@ -981,6 +1181,9 @@ struct Out {
     /// Recomputed from the rows when read back.
     #[serde(skip_deserializing)]
     worst: Vec<Worst>,
+    /// Recomputed from the rows when read back, like `worst`.
+    #[serde(skip_deserializing)]
+    best: Vec<Best>,
     rows: Vec<Row>,
 }
 
@@ -993,6 +1196,52 @@ pub struct Worst {
     /// The run where it happened.
     pub index: usize,
     pub values: Vec<f64>,
+    /// The names of its named values, as [`Row::labels`].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<Option<String>>,
+}
+
+/// An f64 that may be infinite, as the sizing report writes its margins: a number, or "inf",
+/// "-inf", "nan" (JSON has none of them; serde_json would write null).
+fn non_finite<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        s.serialize_f64(*x)
+    } else if x.is_nan() {
+        s.serialize_str("nan")
+    } else if *x > 0.0 {
+        s.serialize_str("inf")
+    } else {
+        s.serialize_str("-inf")
+    }
+}
+
+/// The best actuator choice of one joint over a sweep: of the finished runs that give the
+/// joint's actuator at least one verdict, the run that passes every one of them with the
+/// largest smallest margin (see [`SweepResult::best`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Best {
+    pub joint: String,
+    /// True if some run passes every verdict of the joint's actuator. False: none does, and
+    /// this is the run with the largest smallest margin anyway, which is infeasible.
+    pub feasible: bool,
+    /// The runs that pass every verdict of the joint's actuator.
+    pub feasible_runs: usize,
+    /// The finished runs that give the joint's actuator at least one verdict.
+    pub runs: usize,
+    /// The chosen run.
+    pub index: usize,
+    pub values: Vec<f64>,
+    /// The names of its named values (a motor's catalogue entry), as [`Row::labels`].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<Option<String>>,
+    /// The chosen run's gear ratio of the joint.
+    pub ratio: f64,
+    /// The chosen run's smallest margin over the joint's actuator verdicts (−∞, JSON's
+    /// "-inf", where an operating point lies where the envelope allows no torque).
+    #[serde(serialize_with = "non_finite")]
+    pub margin: f64,
+    /// The verdict that gives it, as [`crate::sizing::ActuatorSizing::checks`] names it.
+    pub limiting: &'static str,
 }
 
 impl SweepResult {
@@ -1076,7 +1325,11 @@ impl SweepResult {
                         .map(|j| j.name.as_str())
                         .eq(out.joints.iter().map(String::as_str))
                 });
-                if row.values.len() != out.parameters.len() || sizing_joints == Some(false) {
+                let labels_fit = row.labels.is_empty() || row.labels.len() == out.parameters.len();
+                if row.values.len() != out.parameters.len()
+                    || sizing_joints == Some(false)
+                    || !labels_fit
+                {
                     return Err(Error::scenario(
                         json.clone(),
                         format!(
@@ -1224,7 +1477,16 @@ impl SweepResult {
             .iter()
             .map(|r| {
                 let mut rec = vec![r.index.to_string()];
-                rec.extend(r.values.iter().map(|v| num(*v)));
+                // A named value (a motor's catalogue entry) by its name.
+                rec.extend(
+                    r.values
+                        .iter()
+                        .enumerate()
+                        .map(|(k, v)| match r.labels.get(k) {
+                            Some(Some(name)) => name.clone(),
+                            _ => num(*v),
+                        }),
+                );
                 rec.push(r.status.as_str().into());
                 rec.push(r.error.clone().unwrap_or_default());
                 rec.push(r.max_relative_error.map(num).unwrap_or_default());
@@ -1282,6 +1544,7 @@ impl SweepResult {
             grid_size: self.grid_size,
             shard: self.shard,
             worst: self.worst(),
+            best: self.best(),
             rows: self.rows.clone(),
         })
         .map_err(|e| out_err(Path::new("the sweep results"), e))
@@ -1320,11 +1583,104 @@ impl SweepResult {
                         value: v,
                         index: r.index,
                         values: r.values.clone(),
+                        labels: r.labels.clone(),
                     });
                 }
             }
         }
         out
+    }
+
+    /// Per joint with an actuator, the best feasible choice over the finished runs: among the
+    /// runs where every verdict of the joint's actuator passes (motor peak, RMS and speed, the
+    /// envelope, gearbox peak, RMS and input speed: those its ratings give), the run with the
+    /// largest smallest margin over those verdicts. Where no run passes them all, the run with
+    /// the largest smallest margin anyway, marked infeasible. A tie goes to the run first in the
+    /// grid, so a merged sweep chooses as the unsharded one does. Joints whose actuator has no
+    /// rating, and joints without one, are left out.
+    pub fn best(&self) -> Vec<Best> {
+        let mut rows: Vec<&Row> = self.rows.iter().collect();
+        rows.sort_by_key(|r| r.index);
+        let mut out = Vec::new();
+        for (ji, name) in self.joints.iter().enumerate() {
+            // (row, ratio, smallest margin, its verdict) of the best feasible and best overall.
+            type Choice<'a> = Option<(&'a Row, f64, f64, &'static str)>;
+            let (mut feasible, mut any): (Choice, Choice) = (None, None);
+            let (mut runs, mut passing) = (0, 0);
+            for r in &rows {
+                let Some(a) = r
+                    .sizing
+                    .as_ref()
+                    .and_then(|s| s.joints.get(ji))
+                    .and_then(|j| j.actuator.as_ref())
+                else {
+                    continue;
+                };
+                let checks: Vec<(&'static str, crate::sizing::LimitCheck)> = a
+                    .checks()
+                    .into_iter()
+                    .filter_map(|(what, c)| c.map(|c| (what, c)))
+                    .collect();
+                // The smallest margin, the first verdict giving it; NaN counts as -inf.
+                let Some((what, margin)) = checks
+                    .iter()
+                    .map(|(w, c)| {
+                        (
+                            *w,
+                            if c.margin.is_nan() {
+                                f64::NEG_INFINITY
+                            } else {
+                                c.margin
+                            },
+                        )
+                    })
+                    .reduce(|a, b| if b.1 < a.1 { b } else { a })
+                else {
+                    continue;
+                };
+                runs += 1;
+                let better = |c: &Choice| c.is_none_or(|(_, _, m, _)| margin > m);
+                if better(&any) {
+                    any = Some((r, a.ratio, margin, what));
+                }
+                if checks.iter().all(|(_, c)| c.pass) {
+                    passing += 1;
+                    if better(&feasible) {
+                        feasible = Some((r, a.ratio, margin, what));
+                    }
+                }
+            }
+            let Some((r, ratio, margin, limiting)) = feasible.or(any) else {
+                continue;
+            };
+            out.push(Best {
+                joint: name.clone(),
+                feasible: feasible.is_some(),
+                feasible_runs: passing,
+                runs,
+                index: r.index,
+                values: r.values.clone(),
+                labels: r.labels.clone(),
+                ratio,
+                margin,
+                limiting,
+            });
+        }
+        out
+    }
+
+    /// A run's parameter values as text, `name = value, ...`, a named value by its name.
+    fn values_text(&self, values: &[f64], labels: &[Option<String>]) -> String {
+        self.parameters
+            .iter()
+            .zip(values)
+            .enumerate()
+            .map(|(k, (p, v))| match labels.get(k) {
+                Some(Some(name)) => format!("{p} = {name}"),
+                _ => format!("{p} = {}", short(unsigned_zero(*v))),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// The worst cases, for a terminal.
@@ -1346,18 +1702,12 @@ impl SweepResult {
             .worst()
             .iter()
             .map(|w| {
-                let at: Vec<String> = self
-                    .parameters
-                    .iter()
-                    .zip(&w.values)
-                    .map(|(p, v)| format!("{p} = {}", short(unsigned_zero(*v))))
-                    .collect();
                 [
                     w.joint.clone(),
                     w.quantity.to_string(),
                     fixed(w.value, 6),
                     w.index.to_string(),
-                    at.join(", "),
+                    self.values_text(&w.values, &w.labels),
                 ]
             })
             .collect();
@@ -1390,6 +1740,55 @@ impl SweepResult {
                 r.error.as_deref().unwrap_or("")
             );
         }
+        let best = self.best();
+        if !best.is_empty() {
+            let _ = writeln!(
+                s,
+                "best actuator choice per joint (of the runs passing every verdict of the joint's motor and gearbox, the largest smallest margin):"
+            );
+            let w = best
+                .iter()
+                .map(|b| crate::text::chars(&b.joint))
+                .max()
+                .unwrap_or(0);
+            for b in &best {
+                let pct = fixed(100.0 * b.margin, 1);
+                let pct = if pct.starts_with('-') || !b.margin.is_finite() {
+                    pct
+                } else {
+                    format!("+{pct}")
+                };
+                // The ratio, where no column gives it.
+                let ratio = if self
+                    .parameters
+                    .iter()
+                    .any(|p| *p == format!("gear_ratio({})", b.joint))
+                {
+                    String::new()
+                } else {
+                    format!(" at N = {}", short(b.ratio))
+                };
+                let run = format!(
+                    "run {} ({}){ratio}: smallest margin {pct}% ({})",
+                    b.index,
+                    self.values_text(&b.values, &b.labels),
+                    b.limiting
+                );
+                let _ = if b.feasible {
+                    writeln!(
+                        s,
+                        "  {:<w$} {run}; {} of {} runs pass every verdict",
+                        b.joint, b.feasible_runs, b.runs
+                    )
+                } else {
+                    writeln!(
+                        s,
+                        "  {:<w$} INFEASIBLE: none of the {} runs passes every verdict; the closest is {run}",
+                        b.joint, b.runs
+                    )
+                };
+            }
+        }
         s
     }
 
@@ -1411,14 +1810,28 @@ impl SweepResult {
                 continue;
             }
             // Group rows by the values of every parameter but the first.
-            let mut groups: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+            // (the other parameters' values, x, y, the line's label).
+            type Group = (Vec<f64>, Vec<f64>, Vec<f64>, String);
+            let mut groups: Vec<Group> = Vec::new();
             for r in &self.rows {
                 let Some(sz) = &r.sizing else { continue };
                 let key = r.values[1..].to_vec();
                 let g = match groups.iter().position(|g| g.0 == key) {
                     Some(i) => &mut groups[i],
                     None => {
-                        groups.push((key, Vec::new(), Vec::new()));
+                        // The other parameters' values, a named one by its name.
+                        let labels = r.labels.get(1..).unwrap_or_default();
+                        let text = self.parameters[1..]
+                            .iter()
+                            .zip(&key)
+                            .enumerate()
+                            .map(|(k, (p, v))| match labels.get(k) {
+                                Some(Some(name)) => format!("{p} = {name}"),
+                                _ => format!("{p} = {}", unsigned_zero(*v)),
+                            })
+                            .collect::<Vec<_>>()
+                            .join(", ");
+                        groups.push((key, Vec::new(), Vec::new(), text));
                         groups.last_mut().expect("just pushed")
                     }
                 };
@@ -1437,16 +1850,11 @@ impl SweepResult {
             let mut lines: Vec<crate::plot::Line> = groups
                 .iter()
                 .take(MAX_LINES)
-                .map(|(key, x, y)| crate::plot::Line {
+                .map(|(key, x, y, text)| crate::plot::Line {
                     label: if key.is_empty() {
                         format!("{} peak |effort|", js.name)
                     } else {
-                        self.parameters[1..]
-                            .iter()
-                            .zip(key)
-                            .map(|(p, v)| format!("{p} = {}", unsigned_zero(*v)))
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                        text.clone()
                     },
                     x,
                     y,
