@@ -24,6 +24,13 @@
 //!   links beyond, so the free dofs integrate `M_ff q̈_f = τ_f − D_f q̇_f − b_f − M_fk q̈_k`.
 //!   The step is semi-implicit Euler, first order in dt (the prescribed joints' velocities in
 //!   the Coriolis terms are the step's secant velocities, within O(dt) of the law's).
+//! * **Actuators on free joints** ([`crate::actuator`]). The motor's torque reaches the joint
+//!   through the gearbox as the joint's effort; the reflected inertia (J_rotor + J_gear) N² is
+//!   rapier's per-dof `armature`, added to the mass matrix's diagonal in rapier's own solve,
+//!   and the reflected viscous friction c_v N² joins the damping. The Coulomb friction acts
+//!   after rapier's step, before the stops, as a bounded generalized impulse (`Friction::apply`):
+//!   a stick–slip time stepping in which a joint the friction can hold over the step ends it
+//!   exactly at rest.
 //! * **Joint stops.** A free joint with a `<limit>` stops there. After rapier's step, a joint
 //!   that the step took past a limit is set back on it and, if it still moves outwards, to
 //!   rest, through a generalized impulse along its dof, the DoF couplings keeping their
