@@ -42,6 +42,92 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
+    let run = |s: &kinetostat::scenario::Scenario| {
+        std::hint::black_box(kinetostat::run::simulate(model.clone(), s.clone(), &[0.5]).unwrap());
+    };
+    paired(
+        "seed run, joint A prescribed (run::simulate)",
+        &plain,
+        &with,
+        run,
+    );
+    // Joint A free, driven by a torque, with gravity along its axis and no load (so that it
+    // swings on the drive alone, away from its stops): the simulation's steps alone (no
+    // reference: the forward reference is skipped under Coulomb friction, which would flatter
+    // the actuator). Without the actuator the joint gets the gearbox's torque N η_d τ_m as its
+    // effort.
+    let mut free = plain.clone();
+    free.gravity = nalgebra::Vector3::new(-9.81, 0.0, 0.0);
+    free.loads.clear();
+    let law = |text: &str| kinetostat::motion::TimeFunction::parse(text, "bench").unwrap();
+    free.drives[a] = kinetostat::scenario::Drive::Effort {
+        effort: law("0.09*sin(3*t)"),
+        q0: -0.4,
+        v0: 0.0,
+    };
+    let mut free_with = free.clone();
+    free_with.drives[a] = kinetostat::scenario::Drive::Effort {
+        effort: law("0.002*sin(3*t)"),
+        q0: -0.4,
+        v0: 0.0,
+    };
+    free_with.actuators[a] = with.actuators[a].clone();
+    if let Some(act) = free_with.actuators[a].as_mut() {
+        act.joint_friction = 0.05;
+    }
+    let steps = |s: &kinetostat::scenario::Scenario| {
+        let mut sim = kinetostat::sim::Simulation::new(model.clone(), s.clone()).unwrap();
+        sim.run(|r| {
+            std::hint::black_box(r);
+            Ok(())
+        })
+        .unwrap();
+    };
+    paired(
+        "seed run, joint A free with Coulomb friction (Simulation steps)",
+        &free,
+        &free_with,
+        steps,
+    );
+}
+
+/// The two runs alternated, 41 pairs of 20 runs each, in one sitting: the ratio of each pair
+/// (with / without), its median and quartiles. Criterion's two groups above run minutes apart,
+/// and this VM's speed drifts by more than the effect over minutes; a pair's two halves run
+/// within milliseconds of each other.
+fn paired(
+    what: &str,
+    plain: &kinetostat::scenario::Scenario,
+    with: &kinetostat::scenario::Scenario,
+    run: impl Fn(&kinetostat::scenario::Scenario),
+) {
+    let time = |s: &kinetostat::scenario::Scenario| {
+        let t0 = std::time::Instant::now();
+        for _ in 0..20 {
+            run(s);
+        }
+        t0.elapsed().as_secs_f64()
+    };
+    // Warm up both.
+    time(plain);
+    time(with);
+    let mut ratios: Vec<f64> = (0..41)
+        .map(|k| {
+            // Alternate which goes first, so a drift within a pair cancels over the pairs.
+            if k % 2 == 0 {
+                let a = time(plain);
+                time(with) / a
+            } else {
+                let b = time(with);
+                b / time(plain)
+            }
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    println!(
+        "{what}: with actuator / without = {:.4} (median of 41 pairs; quartiles {:.4} to {:.4})",
+        ratios[20], ratios[10], ratios[30]
+    );
 }
 
 criterion_group!(benches, bench);

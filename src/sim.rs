@@ -778,7 +778,10 @@ impl Simulation {
                     time: t,
                     message,
                 })?;
-            if self.stops.moved || self.friction.moved {
+            // The snapshot reads the multibody's links; the rigid bodies follow them at the
+            // start of the next step (the pipeline's own forward kinematics), which is all the
+            // friction's correction needs.
+            if self.stops.moved {
                 mb.update_rigid_bodies(&mut self.bodies, true);
             }
         }
@@ -1335,6 +1338,9 @@ struct Friction {
     v_star: Vec<f64>,
     lambda: Vec<f64>,
     dv: Vec<f64>,
+    /// R A⁻¹ Rᵀ, row-major, and the rows' velocities R v*.
+    d: Vec<f64>,
+    b: Vec<f64>,
 }
 
 impl Friction {
@@ -1404,8 +1410,11 @@ impl Friction {
             .resize_with(nr, || nalgebra::DVector::zeros(n));
         for r in 0..nr {
             let mut resp = std::mem::take(&mut self.responses[r]);
-            resp.resize_vertically_mut(n, 0.0);
-            resp.fill(0.0);
+            if resp.len() == n {
+                resp.fill(0.0);
+            } else {
+                resp = nalgebra::DVector::zeros(n);
+            }
             if r < nf {
                 resp[self.dofs[r].1] = 1.0;
             } else {
@@ -1416,10 +1425,16 @@ impl Friction {
             mb.solve_augmented_mass(&mut resp);
             self.responses[r] = resp;
         }
-        let d = nalgebra::DMatrix::<f64>::from_fn(nr, nr, |a, c| {
-            self.dot(a, self.responses[c].as_slice())
-        });
-        let b: Vec<f64> = (0..nf).map(|a| self.v_star[self.dofs[a].1]).collect();
+        let mut d = std::mem::take(&mut self.d);
+        d.clear();
+        for a in 0..nr {
+            for c in 0..nr {
+                d.push(self.dot(a, self.responses[c].as_slice()));
+            }
+        }
+        let mut b = std::mem::take(&mut self.b);
+        b.clear();
+        b.extend((0..nf).map(|a| self.v_star[self.dofs[a].1]));
         self.lambda.clear();
         self.lambda.resize(nr, 0.0);
         let scale = self
@@ -1430,14 +1445,15 @@ impl Friction {
         for _ in 0..FRICTION_PASSES {
             let mut change = 0.0f64;
             for a in 0..nr {
-                if d[(a, a)] <= 0.0 {
+                let daa = d[a * nr + a];
+                if daa <= 0.0 {
                     continue;
                 }
                 let mut va = if a < nf { b[a] } else { 0.0 };
                 for c in 0..nr {
-                    va += d[(a, c)] * self.lambda[c];
+                    va += d[a * nr + c] * self.lambda[c];
                 }
-                let mut x = self.lambda[a] - va / d[(a, a)];
+                let mut x = self.lambda[a] - va / daa;
                 if a < nf {
                     let bound = self.dofs[a].2 * dt;
                     x = x.clamp(-bound, bound);
@@ -1449,6 +1465,7 @@ impl Friction {
                 break;
             }
         }
+        (self.d, self.b) = (d, b);
         if self.lambda[..nf].iter().all(|l| *l == 0.0) {
             return Ok(());
         }
@@ -1472,7 +1489,8 @@ impl Friction {
             *x *= dt;
         }
         mb.apply_displacements(&self.dv);
-        mb.forward_kinematics(bodies, false);
+        // Poses only: the next step's pipeline recomputes the jacobians before using them.
+        mb.forward_kinematics_poses(bodies, false);
         for (a, &(j, _, _)) in self.dofs.iter().enumerate() {
             force[j] = self.lambda[a] / dt;
         }
