@@ -113,6 +113,27 @@ pub(crate) struct Line<'a> {
 /// Chart size in pixels (SVG and PNG alike): legible on a printed A4 page at full width.
 const SIZE: (u32, u32) = (1100, 640);
 
+/// A tick label on an axis spanning `span`: enough decimals for ticks a tenth of the span
+/// apart (at least one, as plotters writes them), trailing zeros dropped, and no "-0.0".
+fn tick(v: f64, span: f64) -> String {
+    let decimals = if span > 0.0 && span.is_finite() {
+        (1.0 - (span / 10.0).log10().floor()).clamp(1.0, 9.0) as usize
+    } else {
+        1
+    };
+    let mut t = format!("{v:.decimals$}");
+    while t.ends_with('0') && t.len() > 2 && !t[..t.len() - 1].ends_with('.') {
+        t.pop();
+    }
+    if t.trim_start_matches('-')
+        .bytes()
+        .all(|b| b == b'0' || b == b'.')
+    {
+        t = t.trim_start_matches('-').to_string();
+    }
+    t
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -167,7 +188,12 @@ where
         .y_label_area_size(96)
         .build_cartesian_2d((x0 - xpad)..(x1 + xpad), (lo - pad)..(hi + pad))
         .map_err(e)?;
+    let (xspan, yspan) = ((x1 - x0) + 2.0 * xpad, (hi - lo) + 2.0 * pad);
+    let xf = |v: &f64| tick(*v, xspan);
+    let yf = |v: &f64| tick(*v, yspan);
     c.configure_mesh()
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
         .x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", 19))
@@ -455,4 +481,20 @@ fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>
         "motor torque (N·m)",
         &lines,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn tick_labels() {
+        // Decimals for ticks a tenth of the span apart, at least one; no negative zero.
+        assert_eq!(tick(-800.0, 1900.0), "-800.0");
+        assert_eq!(tick(0.4, 2.2), "0.4");
+        assert_eq!(tick(0.25, 2.2), "0.25");
+        assert_eq!(tick(-1e-17, 2.2), "0.0");
+        assert_eq!(tick(-0.005, 0.05), "-0.005");
+        assert_eq!(tick(3.0, 0.0), "3.0");
+    }
 }

@@ -434,12 +434,20 @@ pub fn simulate_with(
     outcome?;
     let sizing = sizing.finish(&model);
     if let (Some(dir), Some(p)) = (&options.plot, plot.as_mut()) {
-        // The RMS point: the run's RMS speed (from the plotted samples) and RMS torque.
+        // The RMS point: the run's RMS speed (from the plotted samples) and RMS torque, drawn
+        // in the quadrant of the run's mean speed and mean torque (where it mostly operates).
         for (m, js) in p.motor.iter_mut().zip(&sizing.joints) {
             if let (Some(m), Some(a)) = (m.as_mut(), &js.actuator) {
                 let n = m.speed.len().max(1) as f64;
                 let w = (m.speed.iter().map(|w| w * w).sum::<f64>() / n).sqrt();
-                m.rms = Some((w, a.rms_torque));
+                let side = |v: &[f64]| {
+                    if v.iter().sum::<f64>() < 0.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    }
+                };
+                m.rms = Some((side(&m.speed) * w, side(&m.torque) * a.rms_torque));
             }
         }
         crate::plot::write_plots(dir, &model, p)?;

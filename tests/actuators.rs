@@ -651,3 +651,28 @@ fn the_json_report_has_the_motor_at_each_report_time() {
     assert!(b.get("motor").is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// robots/three_member_motors.toml, the README's two-drive example: both joints carry an
+/// actuator and every verdict passes, and the ball screw's peak motor speed is N·max|ṡ| =
+/// (2π/0.05)·24·0.5² = 753.98 rad/s (ṡ = −24 t², 0.5 s).
+#[test]
+fn the_two_drive_example_passes_its_ratings() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/three_member_motors.toml");
+    let f = ScenarioFile::read(&path).unwrap();
+    assert!(f.scenario.actuators.iter().filter(|a| a.is_some()).count() == 2);
+    let r = kinetostat::run::simulate(Arc::new(f.model), f.scenario, &[]).unwrap();
+    for j in &r.sizing.joints {
+        if let Some(a) = &j.actuator {
+            assert!(a.pass(), "{}: {a:?}", j.name);
+        }
+    }
+    let b = r
+        .sizing
+        .joints
+        .iter()
+        .find(|j| j.name == "joint_b")
+        .unwrap();
+    let w = 2.0 * PI / 0.05 * 24.0 * 0.25;
+    let got = b.actuator.as_ref().unwrap().peak_speed.value;
+    assert!((got - w).abs() < 1e-9 * w, "{got} vs {w}");
+}

@@ -239,8 +239,10 @@ def simulate(
 
 class SweepResult:
     """A sweep's rows: ``rows`` (a list of dicts, as the JSON beside the CSV holds them),
-    ``worst`` (per joint and quantity, the worst case and where), ``csv`` (the CSV text, byte
-    for byte what ``kinetostat sweep`` writes) and ``json`` (the JSON text)."""
+    ``worst`` (per joint and quantity, the worst case and where), ``best`` (per joint with a
+    rated actuator, the run passing every verdict of its motor and gearbox with the largest
+    smallest margin, or the closest run marked ``feasible: False``), ``csv`` (the CSV text,
+    byte for byte what ``kinetostat sweep`` writes) and ``json`` (the JSON text)."""
 
     def __init__(self, json_text: str, csv_text: str):
         self.json = json_text
@@ -250,6 +252,7 @@ class SweepResult:
         self.joints: List[str] = data["joints"]
         self.rows: List[Dict[str, Any]] = data["rows"]
         self.worst: List[Dict[str, Any]] = data["worst"]
+        self.best: List[Dict[str, Any]] = data.get("best", [])
 
     def write_csv(self, path: "os.PathLike[str] | str") -> None:
         with open(path, "w", newline="") as f:

@@ -366,3 +366,17 @@ def test_a_run_without_actuators_has_no_motor_arrays():
     assert run.motors == {}
     assert run.friction.shape == run.q.shape and np.all(run.friction == 0.0)
     assert run.joint("joint_a").motor_torque is None
+
+
+def test_the_ratio_study_names_the_best_choice():
+    """The README's ratio study (robots/three_member_actuator_sweep.toml): ``best`` is the
+    command line's, and names the row it chose; tests/actuator_sweep.rs checks that choice
+    against the closed form."""
+    res = ks.sweep(ROBOTS / "three_member_actuator_sweep.toml")
+    cli_json = json.loads(res.json)
+    assert res.best == cli_json["best"]
+    (best,) = res.best
+    assert best["joint"] == "joint_a" and best["feasible"]
+    row = res.rows[best["index"]]
+    assert row["status"] == "ok"
+    assert best["labels"] == row["labels"]
