@@ -100,7 +100,8 @@ fn register_fonts() {
     });
 }
 
-/// A line of a chart.
+/// A line of a chart (one without a label continues the line before it: same colour, no
+/// legend entry).
 pub(crate) struct Line<'a> {
     pub label: String,
     /// x values (the chart's time axis unless it has its own).
@@ -200,7 +201,12 @@ where
         .axis_desc_style(("sans-serif", 22))
         .draw()
         .map_err(e)?;
-    for (k, line) in lines.iter().enumerate() {
+    // A line without a label continues the one before it: its colour, no legend entry.
+    let mut k = 0usize;
+    for (i, line) in lines.iter().enumerate() {
+        if i > 0 && !line.label.is_empty() {
+            k += 1;
+        }
         let color = COLORS[k % COLORS.len()];
         let pts = line.x.iter().copied().zip(line.y.iter().copied());
         let series = if line.markers {
@@ -214,9 +220,11 @@ where
             c.draw_series(LineSeries::new(pts, color.stroke_width(3)))
                 .map_err(e)?
         };
-        series.label(line.label.clone()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
-        });
+        if !line.label.is_empty() {
+            series.label(line.label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
+            });
+        }
     }
     c.configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -429,6 +437,17 @@ fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>
     let rated_x = [-w_max, w_max];
     let rated = a.rated_torque.map(|r| ([r, r], [-r, -r]));
     let rms = m.rms.map(|(w, t)| ([w], [t]));
+    // The largest speed, as two vertical lines spanning the envelope's torques.
+    let t_top = a
+        .peak_torque
+        .into_iter()
+        .chain(a.rated_torque)
+        .chain(upper.iter().copied())
+        .fold(0.0f64, f64::max);
+    let max_speed = a
+        .max_speed
+        .filter(|_| t_top > 0.0)
+        .map(|w| ([w, w], [-w, -w], [-t_top, t_top]));
     let mut lines = vec![Line {
         label: format!("{joint} operating points"),
         x: &m.speed,
@@ -437,13 +456,13 @@ fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>
     }];
     if !envelope_x.is_empty() {
         lines.push(Line {
-            label: "peak envelope".to_string(),
+            label: "peak envelope (either way)".to_string(),
             x: &envelope_x,
             y: &upper,
             markers: false,
         });
         lines.push(Line {
-            label: "peak envelope (reverse)".to_string(),
+            label: String::new(),
             x: &envelope_x,
             y: &lower,
             markers: false,
@@ -451,15 +470,29 @@ fn motor_chart(stem: &Path, joint: &str, m: &MotorSeries) -> Result<Vec<PathBuf>
     }
     if let Some((up, down)) = &rated {
         lines.push(Line {
-            label: "rated (continuous) torque".to_string(),
+            label: "rated (continuous) torque, either way".to_string(),
             x: &rated_x,
             y: up,
             markers: false,
         });
         lines.push(Line {
-            label: "rated torque (reverse)".to_string(),
+            label: String::new(),
             x: &rated_x,
             y: down,
+            markers: false,
+        });
+    }
+    if let Some((up, down, ys)) = &max_speed {
+        lines.push(Line {
+            label: "max speed (either way)".to_string(),
+            x: up,
+            y: ys,
+            markers: false,
+        });
+        lines.push(Line {
+            label: String::new(),
+            x: down,
+            y: ys,
             markers: false,
         });
     }
