@@ -6,9 +6,10 @@
 //! rad/m, a lead screw's 2π/lead):
 //!
 //! - motor speed ω = N q̇;
-//! - the gearbox's output torque τ_out = τ + f sign(q̇): the joint's axial effort plus the
-//!   joint-side Coulomb friction f (`joint_friction`, by default the URDF's
-//!   `<dynamics friction>`) that the drive overcomes;
+//! - the gearbox's output torque τ_out = τ + f sign(q̇) + d q̇: the joint's axial effort plus
+//!   the joint-side Coulomb friction f (`joint_friction`, by default the URDF's
+//!   `<dynamics friction>`) and damping d (`joint_damping`, by default the URDF's
+//!   `<dynamics damping>`) that the drive overcomes;
 //! - motor torque τ_m = τ_out/(N η_d) where the motor drives the joint (τ_out q̇ ≥ 0: the power
 //!   flows from the motor through the gearbox), τ_out η_b/N where the joint drives the motor
 //!   back (τ_out q̇ < 0), plus (J_rotor + J_gear) N q̈ to accelerate the rotor and the
@@ -23,20 +24,23 @@
 //!
 //! On a **free** joint the motor's torque τ_m is the input (`motor_torque` in a scenario file;
 //! none on a passive joint, whose motor is unpowered and back-driven), and the drive changes
-//! the motion ([`crate::sim`]):
-//! - the gearbox puts N η_d τ_m on the joint where τ_m q̇ ≥ 0 and N τ_m / η_b where the motor
-//!   brakes (τ_m q̇ < 0), q̇ taken at the step's start;
-//! - the rotor and the gearbox's input add their reflected inertia (J_rotor + J_gear) N² to the
-//!   joint's diagonal of the mass matrix (MuJoCo's `armature`), exactly, in rapier's own solve;
-//! - the motor's viscous friction adds c_v N² to the joint's damping, integrated implicitly by
-//!   rapier as the URDF's damping is;
-//! - the Coulomb friction, N c_c + f at the joint, acts through a stick–slip impulse (see
-//!   [`crate::sim`]): a joint at rest stays at rest while the friction can hold it, and a moving
-//!   one that the friction would reverse within a step stops on it exactly, so nothing chatters.
+//! the motion ([`crate::sim`]) by the same model, inverted. The torque entering the gearbox is
+//! τ_in = τ_m − (J_rotor + J_gear) N q̈ − c_v ω − c_c sign ω, and the gearbox passes N s τ_in to
+//! the joint, s = η_d where τ_in q̇ ≥ 0 (the motor drives) and 1/η_b where the joint drives the
+//! motor back ([`Actuator::side`]). So the joint sees:
+//! - the drive N s τ_m;
+//! - the reflected inertia s (J_rotor + J_gear) N² on its diagonal of the mass matrix (MuJoCo's
+//!   `armature`), exactly, in rapier's own solve;
+//! - the motor's viscous friction s c_v N² added to its damping (with the URDF's, d), integrated
+//!   implicitly by rapier as the URDF's damping is;
+//! - the Coulomb friction s N c_c + f through a stick–slip impulse (see [`crate::sim`]): a joint
+//!   at rest stays at rest while the friction can hold it, and a moving one that the friction
+//!   would reverse within a step stops on it exactly, so nothing chatters.
 //!
-//! The efficiency acts on the motor's torque alone; the reflected inertia and friction are
-//! taken through the gearbox as N² and N, without it. The report's motor torque of a free joint
-//! is τ_m itself, and its current τ_m / k_t.
+//! The side s is taken at the step's start, from q̇ and the last step's q̈ (one step late where
+//! the power reverses). The report's motor torque of a free joint is τ_m itself, its current
+//! τ_m / k_t, and the gearbox's output the joint's effort plus f sign q̇ + d q̇, as on a
+//! prescribed joint.
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -116,6 +120,10 @@ pub struct Actuator {
     /// joint). A scenario file's default is the URDF's `<dynamics friction>`.
     #[serde(default)]
     pub joint_friction: f64,
+    /// Viscous damping at the joint, on the gearbox's output side (N·m·s/rad, or N·s/m). A
+    /// scenario file's default is the URDF's `<dynamics damping>`.
+    #[serde(default)]
+    pub joint_damping: f64,
 }
 
 /// The motor's side of one instant.
@@ -166,6 +174,7 @@ impl Actuator {
             ("viscous", self.viscous),
             ("coulomb", self.coulomb),
             ("joint_friction", self.joint_friction),
+            ("joint_damping", self.joint_damping),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(&format!("{name} = {v}"), "must be a non-negative number");
@@ -231,7 +240,7 @@ impl Actuator {
     pub fn motor(&self, effort: f64, qd: f64, qdd: f64) -> MotorPoint {
         let n = self.ratio;
         let (ed, eb) = self.efficiencies();
-        let out = effort + self.joint_friction * sign(qd);
+        let out = self.output(effort, qd);
         let load = if out * qd >= 0.0 {
             out / (n * ed)
         } else {
@@ -243,11 +252,19 @@ impl Actuator {
         self.point(speed, torque, out)
     }
 
-    /// The motor's side of an instant of a free joint driven by motor torque `torque` at joint
-    /// velocity `qd`.
+    /// The motor's side of an instant of a free joint driven by motor torque `torque` with the
+    /// gearbox's output `output` (the joint's effort plus its friction and damping, as
+    /// [`Actuator::motor`] has it).
     #[inline]
-    pub fn driven(&self, torque: f64, qd: f64) -> MotorPoint {
-        self.point(self.ratio * qd, torque, self.joint_torque(torque, qd))
+    pub fn driven(&self, torque: f64, qd: f64, output: f64) -> MotorPoint {
+        self.point(self.ratio * qd, torque, output)
+    }
+
+    /// The gearbox's output a joint's axial effort `effort` at velocity `qd` takes: τ + f sign q̇
+    /// + d q̇ (the joint-side friction and damping the drive overcomes).
+    #[inline]
+    pub fn output(&self, effort: f64, qd: f64) -> f64 {
+        effort + self.joint_friction * sign(qd) + self.joint_damping * qd
     }
 
     fn point(&self, speed: f64, torque: f64, output: f64) -> MotorPoint {
@@ -262,31 +279,52 @@ impl Actuator {
         }
     }
 
-    /// The generalized force a motor torque `torque` puts on a free joint moving at `qd`
-    /// through the gearbox: N η_d τ_m, or N τ_m / η_b where the motor brakes (τ_m q̇ < 0).
+    /// The torque the motor's shaft puts into the gearbox's input: τ_m less the rotor's and
+    /// gearbox's inertia and the motor's friction, τ_m − J N q̈ − c_v ω − c_c sign ω.
     #[inline]
-    pub fn joint_torque(&self, torque: f64, qd: f64) -> f64 {
+    pub fn input_torque(&self, torque: f64, qd: f64, qdd: f64) -> f64 {
+        let n = self.ratio;
+        let speed = n * qd;
+        torque
+            - (self.rotor_inertia + self.gear_inertia) * n * qdd
+            - self.viscous * speed
+            - self.coulomb * sign(speed)
+    }
+
+    /// The factor s with which the gearbox passes a torque τ_in at its input to N s τ_in at its
+    /// output, by the side the power flows through: η_d where the motor drives
+    /// (τ_in q̇ ≥ 0), 1/η_b where the joint drives the motor back. It inverts
+    /// [`Actuator::motor`]'s rule, so a free joint's motion and the motor torque a prescribed
+    /// joint on that motion needs are one model.
+    #[inline]
+    pub fn side(&self, input: f64, qd: f64) -> f64 {
         let (ed, eb) = self.efficiencies();
-        if torque * qd >= 0.0 {
-            self.ratio * ed * torque
-        } else {
-            self.ratio * torque / eb
-        }
+        if input * qd >= 0.0 { ed } else { 1.0 / eb }
     }
 
-    /// The reflected inertia on the joint, (J_rotor + J_gear) N² (kg·m², or kg).
-    pub fn armature(&self) -> f64 {
-        (self.rotor_inertia + self.gear_inertia) * self.ratio * self.ratio
+    /// The gearbox's output on a free joint for motor torque `torque` on side `s` (see
+    /// [`Actuator::side`]), without the parts that depend on the joint's motion (the reflected
+    /// inertia, viscous and Coulomb friction, which the dynamics apply: [`Actuator::armature`],
+    /// [`Actuator::joint_viscous`], [`Actuator::joint_coulomb`]): N s τ_m.
+    #[inline]
+    pub fn joint_torque(&self, torque: f64, s: f64) -> f64 {
+        self.ratio * s * torque
     }
 
-    /// The viscous friction on the joint, c_v N² (N·m·s/rad, or N·s/m).
-    pub fn joint_viscous(&self) -> f64 {
-        self.viscous * self.ratio * self.ratio
+    /// The reflected inertia on the joint on side `s`, s (J_rotor + J_gear) N² (kg·m², or kg).
+    pub fn armature(&self, s: f64) -> f64 {
+        s * (self.rotor_inertia + self.gear_inertia) * self.ratio * self.ratio
     }
 
-    /// The Coulomb friction on the joint, N c_c + f (N·m, or N).
-    pub fn joint_coulomb(&self) -> f64 {
-        self.ratio * self.coulomb + self.joint_friction
+    /// The motor's viscous friction on the joint on side `s`, s c_v N² (N·m·s/rad, or N·s/m),
+    /// besides the joint's own damping.
+    pub fn joint_viscous(&self, s: f64) -> f64 {
+        s * self.viscous * self.ratio * self.ratio
+    }
+
+    /// The Coulomb friction on the joint on side `s`, s N c_c + f (N·m, or N).
+    pub fn joint_coulomb(&self, s: f64) -> f64 {
+        s * self.ratio * self.coulomb + self.joint_friction
     }
 
     /// The torque the envelope allows at speed ω (N·m): τ_peak (1 − |ω|/ω₀) with a no-load
@@ -348,7 +386,8 @@ fn sign(x: f64) -> f64 {
 /// A joint takes an entry by name, `actuator = "NAME"`, or as the base of its own table,
 /// `[joints.J.actuator] from = "NAME"`, whose other keys override the entry's. Where neither
 /// gives `ratio`, the URDF's `<transmission>` for the joint does (its |mechanicalReduction|);
-/// where neither gives `joint_friction`, the URDF's `<dynamics friction>` does.
+/// where neither gives `joint_friction` or `joint_damping`, the URDF's `<dynamics friction>`
+/// and `<dynamics damping>` do.
 #[derive(Clone, Debug, Default)]
 pub struct Catalogue {
     /// Where the entries come from, for messages.
@@ -384,6 +423,18 @@ impl Catalogue {
                             "a catalogue entry cannot itself take another's (from)",
                         ));
                     }
+                    // Each entry is checked here, whoever uses it, with a stand-in ratio where
+                    // it leaves the ratio to the joint (a URDF transmission or the scenario).
+                    let mut probe = t.clone();
+                    probe.entry("ratio").or_insert(toml::Value::Float(1.0));
+                    let at = format!("{source}: [{name}]");
+                    let a: Actuator =
+                        toml::Value::Table(probe)
+                            .try_into()
+                            .map_err(|e: toml::de::Error| {
+                                Error::scenario(&at, e.to_string().trim_end().to_string())
+                            })?;
+                    a.validate(&at)?;
                     entries.insert(name, t);
                 }
                 _ => {
@@ -474,6 +525,9 @@ impl Catalogue {
         }
         if !table.contains_key("joint_friction") && joint.friction > 0.0 {
             table.insert("joint_friction".into(), toml::Value::Float(joint.friction));
+        }
+        if !table.contains_key("joint_damping") && joint.damping > 0.0 {
+            table.insert("joint_damping".into(), toml::Value::Float(joint.damping));
         }
         let a: Actuator = toml::Value::Table(table)
             .try_into()

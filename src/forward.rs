@@ -166,9 +166,8 @@ struct Free {
     offset: f64,
     effort: TimeFunction,
     damping: f64,
-    /// The reflected inertia of its actuator (kg·m² or kg), 0 without one.
-    armature: f64,
-    /// Its actuator, through which the effort (then the motor's torque) reaches the joint.
+    /// Its actuator, through which the effort (then the motor's torque) reaches the joint with
+    /// its reflected inertia and friction; `damping` is then the actuator's `joint_damping`.
     gear: Option<crate::actuator::Actuator>,
 }
 
@@ -222,6 +221,8 @@ struct Dynamics {
     /// The time whose laws are in `q`, `qd`, `qdd` (prescribed entries), `tau`, `load_values`.
     cache_t: f64,
     tau: Vec<f64>,
+    /// Per free joint with an actuator: its gearbox's side (see `Actuator::side`), η_d to start.
+    side: Vec<f64>,
     load_values: Vec<(V3, V3)>,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -492,6 +493,34 @@ impl Dynamics {
         }
     }
 
+    /// The free coordinates' mass matrix `a` and generalized force `r`, with each actuator on
+    /// its current side.
+    fn assemble(&mut self, nc: usize, nf: usize) {
+        self.a.iter_mut().for_each(|e| *e = 0.0);
+        self.r.iter_mut().for_each(|e| *e = 0.0);
+        for (f, free) in self.free.iter().enumerate() {
+            let j = free.joint;
+            let (tau, damping, armature) = match &free.gear {
+                Some(a) => {
+                    let s = self.side[f];
+                    (
+                        a.joint_torque(self.tau[f], s),
+                        a.joint_damping + a.joint_viscous(s),
+                        a.armature(s),
+                    )
+                }
+                None => (self.tau[f], free.damping, 0.0),
+            };
+            let qf = tau - damping * self.qd[j] - self.bias[f] + self.q_load[f];
+            self.r[free.coord] += free.multiplier * qf;
+            self.a[free.coord * nc + free.coord] += free.multiplier * free.multiplier * armature;
+            for (g, other) in self.free.iter().enumerate() {
+                self.a[free.coord * nc + other.coord] +=
+                    free.multiplier * other.multiplier * self.mff[f * nf + g];
+            }
+        }
+    }
+
     /// One evaluation of the dynamics at `(t, x, v)` with the coordinates of `locked` held:
     /// the independent accelerations into `acc`, the stop reactions of the held ones into
     /// `lam` (0 for the others) and the tolerance of their sign tests into `tol`.
@@ -520,46 +549,55 @@ impl Dynamics {
                 w.dot(&(load.torque + load.point.cross(&load.force))) + v.dot(&load.force);
         }
         let (nc, nf) = (self.ncoord, self.free.len());
-        self.a.iter_mut().for_each(|e| *e = 0.0);
-        self.r.iter_mut().for_each(|e| *e = 0.0);
-        for (f, free) in self.free.iter().enumerate() {
-            let j = free.joint;
-            let tau = match &free.gear {
-                Some(a) => a.joint_torque(self.tau[f], self.qd[j]),
-                None => self.tau[f],
-            };
-            let qf = tau - free.damping * self.qd[j] - self.bias[f] + self.q_load[f];
-            self.r[free.coord] += free.multiplier * qf;
-            self.a[free.coord * nc + free.coord] +=
-                free.multiplier * free.multiplier * free.armature;
-            for (g, other) in self.free.iter().enumerate() {
-                self.a[free.coord * nc + other.coord] +=
-                    free.multiplier * other.multiplier * self.mff[f * nf + g];
+        // An actuator's gearbox passes the motor's torque on the side the power flows through,
+        // which depends on q̈: solve on the last side, and once more if the solution's own side
+        // differs (where neither is consistent, a gearbox at the edge of locking, the second
+        // solve stands).
+        for attempt in 0..2 {
+            self.assemble(nc, nf);
+            // Solve the unlocked rows with the locked accelerations held at 0.
+            self.idx.clear();
+            self.idx.extend((0..nc).filter(|&c| locked[c] == 0));
+            let nu = self.idx.len();
+            for (u, &c) in self.idx.iter().enumerate() {
+                for (w, &d) in self.idx.iter().enumerate() {
+                    self.fac[u * nu + w] = self.a[c * nc + d];
+                }
+                self.rhs[u] = self.r[c];
             }
-        }
-        // Solve the unlocked rows with the locked accelerations held at 0.
-        self.idx.clear();
-        self.idx.extend((0..nc).filter(|&c| locked[c] == 0));
-        let nu = self.idx.len();
-        for (u, &c) in self.idx.iter().enumerate() {
-            for (w, &d) in self.idx.iter().enumerate() {
-                self.fac[u * nu + w] = self.a[c * nc + d];
+            if !cholesky(&mut self.fac[..nu * nu], nu) {
+                return Err(Error::Diverged {
+                    step: self.step,
+                    time: t,
+                    message:
+                        "in the forward-dynamics reference (RK4, no rapier) the mass matrix of \
+                              the free joints is not positive definite (or not finite)"
+                            .to_string(),
+                });
             }
-            self.rhs[u] = self.r[c];
-        }
-        if !cholesky(&mut self.fac[..nu * nu], nu) {
-            return Err(Error::Diverged {
-                step: self.step,
-                time: t,
-                message: "in the forward-dynamics reference (RK4, no rapier) the mass matrix of \
-                          the free joints is not positive definite (or not finite)"
-                    .to_string(),
-            });
-        }
-        chol_solve(&self.fac[..nu * nu], nu, &mut self.rhs[..nu]);
-        acc.iter_mut().for_each(|e| *e = 0.0);
-        for (u, &c) in self.idx.iter().enumerate() {
-            acc[c] = self.rhs[u];
+            chol_solve(&self.fac[..nu * nu], nu, &mut self.rhs[..nu]);
+            acc.iter_mut().for_each(|e| *e = 0.0);
+            for (u, &c) in self.idx.iter().enumerate() {
+                acc[c] = self.rhs[u];
+            }
+            if attempt == 1 {
+                break;
+            }
+            let mut changed = false;
+            for (f, free) in self.free.iter().enumerate() {
+                if let Some(a) = &free.gear {
+                    let qd = self.qd[free.joint];
+                    let qdd = free.multiplier * acc[free.coord];
+                    let side = a.side(a.input_torque(self.tau[f], qd, qdd), qd);
+                    if side != self.side[f] {
+                        self.side[f] = side;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
         }
         for c in 0..nc {
             if locked[c] == 0 {
@@ -632,7 +670,7 @@ impl ForwardReference {
             matches!(scenario.drives[j], Drive::Effort { .. })
                 && scenario.actuators[j]
                     .as_ref()
-                    .is_some_and(|a| a.joint_coulomb() > 0.0)
+                    .is_some_and(|a| a.joint_coulomb(1.0) > 0.0)
         })
     }
 
@@ -700,7 +738,7 @@ impl ForwardReference {
                 Drive::Fixed => {}
             }
         }
-        let mut free = Vec::new();
+        let mut free: Vec<Free> = Vec::new();
         for (j, d) in scenario.drives.iter().enumerate() {
             let Drive::Effort { effort, .. } = d else {
                 continue;
@@ -751,11 +789,7 @@ impl ForwardReference {
                 multiplier,
                 offset,
                 effort: effort.clone(),
-                damping: model.joints[j].damping
-                    + scenario.actuators[j]
-                        .as_ref()
-                        .map_or(0.0, |a| a.joint_viscous()),
-                armature: scenario.actuators[j].as_ref().map_or(0.0, |a| a.armature()),
+                damping: model.joints[j].damping,
                 gear: scenario.actuators[j].clone(),
             });
         }
@@ -817,6 +851,10 @@ impl ForwardReference {
                 link = model.joints[j].parent;
             }
         }
+        let dy_free_sides: Vec<f64> = free
+            .iter()
+            .map(|f| f.gear.as_ref().map_or(1.0, |a| a.efficiencies().0))
+            .collect();
         let dy = Dynamics {
             rnea: Rnea::new(model),
             gravity: scenario.gravity,
@@ -832,6 +870,7 @@ impl ForwardReference {
             moving,
             cache_t: f64::NAN,
             tau: vec![0.0; nf],
+            side: dy_free_sides,
             load_values: vec![(V3::zeros(), V3::zeros()); nload],
             q: vec![0.0; nj],
             qd: vec![0.0; nj],

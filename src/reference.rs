@@ -183,6 +183,13 @@ impl Reference {
             &r.loads,
             &mut self.out,
         );
+        // On the run's own motion the stop's part of a free joint's axial component is the
+        // run's (a stop's load is not a function of the motion): the reference's axial total,
+        // split as the run splits it, so that the actuations compare like with like.
+        for (o, w) in self.out.iter_mut().zip(&r.wrenches) {
+            o.actuation -= w.limit;
+            o.limit = w.limit;
+        }
         Ok(&self.out)
     }
 

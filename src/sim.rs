@@ -207,6 +207,10 @@ pub struct Simulation {
     stop_force: Vec<f64>,
     /// The Coulomb friction of the free joints' actuators.
     friction: Friction,
+    /// The free joints with an actuator, (joint, dof), in the order of `friction`'s rows.
+    actuated_free: Vec<(usize, usize)>,
+    /// Per joint: a free actuated joint's motor torque and gearbox side this step.
+    drive: Vec<(f64, f64)>,
     /// Warnings known when the world is built.
     notes: Vec<String>,
     /// The instants t_k (see [`crate::scenario::TimeGrid`]).
@@ -328,25 +332,16 @@ impl Simulation {
                 });
             }
             // rapier's own default damping (0.1 on angular dofs) is replaced by the URDF's.
-            // An actuator on a free joint adds its motor's viscous friction, reflected, to the
-            // damping and its rotor's and gearbox's reflected inertia to the mass matrix.
+            // (An actuator on a free joint sets its joint's damping and armature every step, by
+            // the side the power flows through: `advance`.)
             let damping = mb.damping_mut();
             damping.fill(0.0);
             for (j, joint) in model.joints.iter().enumerate() {
                 if let (Some(d), Drive::Effort { .. }) = (dof[j], &scenario.drives[j]) {
-                    damping[d] = joint.damping
-                        + scenario.actuators[j]
-                            .as_ref()
-                            .map_or(0.0, |a| a.joint_viscous());
+                    damping[d] = joint.damping;
                 }
             }
-            let armature = mb.armature_mut();
-            armature.fill(0.0);
-            for (j, a) in scenario.actuators.iter().enumerate() {
-                if let (Some(d), Drive::Effort { .. }, Some(a)) = (dof[j], &scenario.drives[j], a) {
-                    armature[d] = a.armature();
-                }
-            }
+            mb.armature_mut().fill(0.0);
         }
         // One solver pass is exact for our constraints (no contacts, no limits) and for a
         // single DoF coupling; several couplings sharing a dof (a gripper with many mimic
@@ -400,6 +395,8 @@ impl Simulation {
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
             friction: Friction::default(),
+            actuated_free: Vec::new(),
+            drive: vec![(0.0, 1.0); model.joints.len()],
             notes: Vec::new(),
             grid: crate::scenario::TimeGrid::new(scenario.dt),
             last: scenario.num_steps(),
@@ -407,10 +404,33 @@ impl Simulation {
         };
         sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
         sim.friction = Friction::new(&sim.model, &sim.scenario, &sim.dof);
+        sim.actuated_free = sim.friction.dofs.iter().map(|&(j, k, _)| (j, k)).collect();
         for st in sim.stops.stops.iter().filter(|st| st.lower == st.upper) {
             sim.notes.push(format!(
                 "joint \"{}\" is free, but its <limit> range is [{}, {}], so its stops hold it still (a <limit> without lower and upper means [0, 0] before URDF 1.2)",
                 sim.model.joints[st.joint].name, st.lower, st.upper
+            ));
+        }
+        // The URDF's friction acts through an actuator only: say so where a free joint has some.
+        let unused: Vec<&str> = sim
+            .model
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(j, joint)| {
+                joint.friction > 0.0
+                    && matches!(sim.scenario.drives[*j], Drive::Effort { .. })
+                    && sim.scenario.actuators[*j].is_none()
+            })
+            .map(|(_, joint)| joint.name.as_str())
+            .collect();
+        if let Some(first) = unused.first() {
+            sim.notes.push(format!(
+                "the URDF's <dynamics friction> of free joint \"{first}\"{} is not applied: a joint's friction acts through its actuator ([joints.NAME.actuator], whose joint_friction it sets)",
+                match unused.len() {
+                    1 => String::new(),
+                    n => format!(" and {} other(s)", n - 1),
+                }
             ));
         }
         if let Some(j) = crate::forward::ForwardReference::coulomb_joint(&sim.model, &sim.scenario)
@@ -681,10 +701,12 @@ impl Simulation {
         for (j, d) in self.scenario.drives.iter().enumerate() {
             if let Drive::Effort { effort, .. } = d {
                 let mut tau = effort.value(t)?;
-                // With an actuator, the effort is the motor's torque, through the gearbox.
+                // With an actuator, the effort is the motor's torque, through the gearbox on the
+                // side the power flows through (from q̇ and the last step's q̈).
                 if let Some(a) = &self.scenario.actuators[j] {
-                    self.result.motors[j] = Some(a.driven(tau, self.qd[j]));
-                    tau = a.joint_torque(tau, self.qd[j]);
+                    let side = a.side(a.input_torque(tau, self.qd[j], self.qdd[j]), self.qd[j]);
+                    self.drive[j] = (tau, side);
+                    tau = a.joint_torque(tau, side);
                 }
                 let joint = &self.model.joints[j];
                 let pose = &self.curr.poses[joint.child];
@@ -741,6 +763,15 @@ impl Simulation {
                 let mut a = mb.kinematic_accelerations_mut();
                 for (k, x) in self.kin_acc.iter().enumerate() {
                     a[k] = if self.hybrid { *x } else { 0.0 };
+                }
+                // A free joint's actuator on this step's side: its reflected inertia, viscous
+                // and Coulomb friction (rapier rebuilds the mass matrix every step).
+                for (i, &(j, k)) in self.actuated_free.iter().enumerate() {
+                    let act = self.scenario.actuators[j].as_ref().expect("an actuator");
+                    let side = self.drive[j].1;
+                    mb.armature_mut()[k] = act.armature(side);
+                    mb.damping_mut()[k] = act.joint_damping + act.joint_viscous(side);
+                    self.friction.set_bound(i, act.joint_coulomb(side));
                 }
                 self.stops.v_prev.clear();
                 self.stops.v_prev.extend(mb.generalized_velocity().iter());
@@ -844,6 +875,20 @@ impl Simulation {
                     self.result.motors[j] = Some(a.motor(w.actuation, s.velocity, s.acceleration));
                 }
             }
+        }
+        // A free joint's motor: its torque as given, the gearbox's output as on a prescribed
+        // joint (the effort plus the joint's friction and damping), or without the wrenches the
+        // gearbox's own N s τ_in.
+        for &(j, _) in &self.actuated_free {
+            let act = self.scenario.actuators[j].as_ref().expect("an actuator");
+            let (torque, side) = self.drive[j];
+            let st = &self.result.joints[j];
+            let output = if self.extract {
+                act.output(self.result.wrenches[j].actuation, st.velocity)
+            } else {
+                act.ratio * side * act.input_torque(torque, st.velocity, st.acceleration)
+            };
+            self.result.motors[j] = Some(act.driven(torque, st.velocity, output));
         }
         // An impact at a stop: the impulses every joint passed (the Newton–Euler pass on the
         // velocity jump alone: no velocity products, gravity or loads act in an instant).
@@ -1328,8 +1373,11 @@ const FRICTION_PASSES: usize = 200;
 /// The Coulomb friction of the free joints with an actuator (see [`Friction::apply`]).
 #[derive(Clone, Debug, Default)]
 struct Friction {
-    /// (joint, dof, friction force F in N·m or N).
+    /// Every free joint with an actuator: (joint, dof, this step's friction force F in N·m or
+    /// N, set by [`Friction::set_bound`]).
     dofs: Vec<(usize, usize, f64)>,
+    /// Whether any of them has friction (else `apply` does nothing).
+    any: bool,
     /// The DoF couplings (leader dof, follower dof, multiplier) the impulses must keep.
     couplings: Vec<(usize, usize, f64)>,
     /// Whether the last `apply` changed the multibody's state.
@@ -1348,13 +1396,11 @@ impl Friction {
         let mut f = Friction::default();
         for (j, a) in scenario.actuators.iter().enumerate() {
             if let (Drive::Effort { .. }, Some(k), Some(a)) = (&scenario.drives[j], dof[j], a) {
-                let c = a.joint_coulomb();
-                if c > 0.0 {
-                    f.dofs.push((j, k, c));
-                }
+                f.dofs.push((j, k, a.joint_coulomb(1.0)));
+                f.any |= a.joint_coulomb(1.0) > 0.0;
             }
         }
-        if !f.dofs.is_empty() {
+        if f.any {
             for (j, m) in free_mimics(model, scenario) {
                 if let (Some(kl), Some(kf)) = (dof[m.leader], dof[j]) {
                     f.couplings.push((kl, kf, m.multiplier));
@@ -1362,6 +1408,11 @@ impl Friction {
             }
         }
         f
+    }
+
+    /// Sets row `i`'s friction force for the step.
+    fn set_bound(&mut self, i: usize, f: f64) {
+        self.dofs[i].2 = f;
     }
 
     /// Row `r` (a friction dof, then the couplings `e_f − m e_l`) applied to `x`.
@@ -1398,7 +1449,7 @@ impl Friction {
     ) -> std::result::Result<(), String> {
         force.fill(0.0);
         self.moved = false;
-        if self.dofs.is_empty() {
+        if !self.any {
             return Ok(());
         }
         let n = mb.ndofs();

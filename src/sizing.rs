@@ -373,7 +373,7 @@ impl Sizing {
                     if j.kind == "fixed" {
                         "-".to_string()
                     } else if !j.motor {
-                        "no motor (passive)".to_string()
+                        passive(j).to_string()
                     } else {
                         "no <limit effort/velocity>".to_string()
                     }
@@ -395,7 +395,7 @@ impl Sizing {
                                 )
                             })
                         })
-                        .chain((!j.motor).then(|| "no motor (passive)".to_string()))
+                        .chain((!j.motor).then(|| passive(j).to_string()))
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
@@ -518,6 +518,15 @@ impl Sizing {
             );
         }
         s
+    }
+}
+
+/// The verdict of a joint without a powered motor.
+fn passive(j: &JointSizing) -> &'static str {
+    if j.actuator.is_some() {
+        "passive (its motor unpowered)"
+    } else {
+        "no motor (passive)"
     }
 }
 

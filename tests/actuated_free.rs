@@ -6,7 +6,9 @@
 //!
 //! * **Reflected inertia.** A body turning about a vertical axis (gravity along the axis: no
 //!   moment) with I = I_zz + m d² about it, a motor torque τ_m through ratio N and efficiency
-//!   η_d: q̈ = N η_d τ_m / (I + J N²), a constant. rapier's step is semi-implicit Euler,
+//!   η_d. The motor's model (src/actuator.rs) is τ_m = I q̈/(N η_d) + J N q̈ while it drives, so
+//!   q̈ = N η_d τ_m / (I + η_d J N²), a constant; braking a joint that turns against it
+//!   (back-driven), τ_m = I q̈ η_b/N + J N q̈, so q̈ = N τ_m / (η_b I + J N²). rapier's step is semi-implicit Euler,
 //!   v_{n+1} = v_n + dt q̈, q_{n+1} = q_n + dt v_{n+1}, whose exact solution under a constant
 //!   acceleration is v_n = n dt q̈, q_n = q̈ dt² n(n+1)/2 (the continuous ½ q̈ t² plus
 //!   ½ q̈ dt t, the scheme's first-order lag). The simulation must follow it to rounding.
@@ -102,7 +104,7 @@ const ROUNDING: f64 = 1e-11;
 fn reflected_inertia_matches_the_closed_form() {
     let eta = 0.8;
     let steps = run(&turntable(0.02), &turntable_scenario(&eta.to_string(), 0.0));
-    let a = N * eta * TAU_M / (I_LINK + ARMATURE);
+    let a = N * eta * TAU_M / (I_LINK + eta * ARMATURE);
     assert_eq!(steps.len(), 1001);
     for r in &steps {
         let n = r.step as f64;
@@ -123,18 +125,46 @@ fn reflected_inertia_matches_the_closed_form() {
                 r.step
             );
         }
-        // The motor's side: τ_m as given, ω = N q̇, I = τ_m / k_t; the gearbox's output
-        // N η τ_m is the joint's whole effort (no friction), what the link's motion needs.
+        // The gearbox's output is what the link's motion needs, I q̈ (no joint friction or
+        // damping here), and so is the joint's effort.
         let m = r.motors[0].expect("the hinge has an actuator");
         assert_eq!(m.torque, TAU_M);
-        assert!(rel(m.speed, N * s.velocity) < 1e-15 || s.velocity == 0.0);
         assert!(rel(m.current.unwrap(), TAU_M / 0.05) < 1e-15);
-        assert!(rel(m.output, N * eta * TAU_M) < 1e-15);
+        assert!(
+            rel(m.output, I_LINK * a) < 1e-9,
+            "{} vs {}",
+            m.output,
+            I_LINK * a
+        );
         assert!(
             rel(r.wrenches[0].actuation, I_LINK * a) < 1e-9,
             "the link's effort {} vs I q̈ = {}",
             r.wrenches[0].actuation,
             I_LINK * a
+        );
+    }
+}
+
+/// One model both ways: the motor torque a prescribed joint needs on the free joint's motion
+/// (q = ½ q̈ t² with the closed form's q̈ above) is the free joint's motor torque, τ_m, while the
+/// efficiency (0.8) and the rotor's inertia both act.
+#[test]
+fn a_prescribed_joint_on_the_free_motion_needs_the_free_joints_motor_torque() {
+    let eta = 0.8;
+    let a = N * eta * TAU_M / (I_LINK + eta * ARMATURE);
+    let text = turntable_scenario(&eta.to_string(), 0.0).replace(
+        &format!("motor_torque = {TAU_M}\nv0 = 0\n"),
+        &format!("motion = \"{}*t^2\"\n", 0.5 * a),
+    );
+    assert!(text.contains("motion ="), "{text}");
+    let steps = run(&turntable(0.02), &text);
+    for r in &steps[1..] {
+        let m = r.motors[0].unwrap();
+        assert!(
+            rel(m.torque, TAU_M) < 1e-9,
+            "t = {}: τ_m {} vs {TAU_M}",
+            r.time,
+            m.torque
         );
     }
 }
@@ -167,8 +197,9 @@ fn armature_equals_inertia_built_into_the_link() {
     }
 }
 
-/// A motor that brakes a joint moving against it passes N τ_m / η_b through the gearbox (the
-/// gearbox's losses add to the braking); once the joint turns its way, N η_d τ_m.
+/// A motor that brakes a joint moving against it is back-driven, q̈ = N τ_m / (η_b I + J N²)
+/// (the gearbox's losses add to the braking); once the joint turns its way it drives,
+/// q̈ = N η_d τ_m / (I + η_d J N²).
 #[test]
 fn efficiency_takes_the_side_the_power_flows_through() {
     let (eta_d, eta_b, v0) = (0.9, 0.5, -0.2);
@@ -176,8 +207,8 @@ fn efficiency_takes_the_side_the_power_flows_through() {
         &turntable(0.02),
         &turntable_scenario(&format!("[{eta_d}, {eta_b}]"), v0),
     );
-    let brake = N * TAU_M / eta_b / (I_LINK + ARMATURE);
-    let drive = N * eta_d * TAU_M / (I_LINK + ARMATURE);
+    let brake = N * TAU_M / (eta_b * I_LINK + ARMATURE);
+    let drive = N * eta_d * TAU_M / (I_LINK + eta_d * ARMATURE);
     let mut seen_drive = false;
     for r in &steps {
         let s = &r.joints[0];
@@ -338,9 +369,9 @@ fn friction_stops_a_swinging_pendulum_where_the_energy_says_without_chatter() {
 
 /// The forward-dynamics reference (src/forward.rs, RK4 without rapier) carries the actuator
 /// too: on the turntable its motion is the closed form's, q = ½ q̈ t² with
-/// q̈ = N η_d τ_m / (I + J N²) (RK4 integrates a constant acceleration exactly: rounding
-/// only), and the viscous friction reflected as c_v N² makes the velocity approach
-/// N η τ_m / (c_v N²) as 1 − exp(−c_v N² t / (I + J N²)).
+/// q̈ = N η τ_m / (I + η J N²) (RK4 integrates a constant acceleration exactly: rounding
+/// only), and the motor's viscous friction, reflected as η c_v N², makes the velocity approach
+/// τ_m / (c_v N) as 1 − exp(−η c_v N² t / (I + η J N²)).
 #[test]
 fn the_forward_reference_integrates_the_actuator() {
     let parse = |scenario: &str| {
@@ -357,7 +388,7 @@ fn the_forward_reference_integrates_the_actuator() {
     let mut fwd = kinetostat::forward::ForwardReference::new(&model, &scenario)
         .unwrap()
         .expect("a free joint has a reference");
-    let a = N * 0.8 * TAU_M / (I_LINK + ARMATURE);
+    let a = N * 0.8 * TAU_M / (I_LINK + 0.8 * ARMATURE);
     for _ in 0..=1000 {
         let s = fwd.advance(&model).unwrap();
         let t = s.time;
@@ -371,10 +402,10 @@ fn the_forward_reference_integrates_the_actuator() {
     let mut fwd = kinetostat::forward::ForwardReference::new(&model, &scenario)
         .unwrap()
         .unwrap();
-    let (c, i) = (cv * N * N, I_LINK + ARMATURE);
+    let (c, i) = (0.8 * cv * N * N, I_LINK + 0.8 * ARMATURE);
     for _ in 0..=1000 {
         let s = fwd.advance(&model).unwrap();
-        let v = N * 0.8 * TAU_M / c * (1.0 - (-c * s.time / i).exp());
+        let v = TAU_M / (cv * N) * (1.0 - (-c * s.time / i).exp());
         // RK4's global error at h = 1 ms on a rate c/I = 0.67/s: (c h / I)⁴ ≈ 2e-13 relative.
         assert!(
             (s.qd[0] - v).abs() <= 1e-10 * v.max(1e-9),
@@ -398,4 +429,40 @@ fn the_forward_reference_integrates_the_actuator() {
         "{:?}",
         sim.warnings()
     );
+}
+
+/// A vertical ball screw (prismatic joint along +z, gravity −z) lifting m = 2 kg: the motor's
+/// torque τ_m through N = 2π/0.01 rad/m at η = 0.9 accelerates it at
+/// q̈ = (N η τ_m − m g) / (m + η J N²) while it drives, a constant: rounding only.
+#[test]
+fn a_ball_screw_lifts_at_the_closed_forms_acceleration() {
+    let urdf = r#"<robot name="lift">
+  <link name="base"/>
+  <link name="carriage">
+    <inertial><mass value="2"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="screw" type="prismatic">
+    <parent link="base"/><child link="carriage"/><axis xyz="0 0 1"/>
+    <limit lower="-10" upper="10" effort="1000" velocity="100"/>
+  </joint>
+</robot>"#;
+    let n = 2.0 * std::f64::consts::PI / 0.01;
+    let steps = run(
+        urdf,
+        &format!(
+            "robot = \"l.urdf\"\ndt = 1e-3\nduration = 0.5\n[joints.screw]\nmotor_torque = 0.05\n[joints.screw.actuator]\nratio = {n}\nefficiency = 0.9\nrotor_inertia = 1e-5\n"
+        ),
+    );
+    let a = (n * 0.9 * 0.05 - 2.0 * 9.81) / (2.0 + 0.9 * 1e-5 * n * n);
+    // It drives throughout: τ_in = τ_m − J N q̈ > 0 while it rises.
+    assert!(0.05 - 1e-5 * n * a > 0.0);
+    for r in &steps {
+        let s = &r.joints[0];
+        assert!(
+            rel(s.acceleration, a) < ROUNDING,
+            "q̈ {} vs {a} at step {}",
+            s.acceleration,
+            r.step
+        );
+    }
 }

@@ -747,13 +747,6 @@ fn bad_motor_parameters_name_the_file_the_parameter_and_the_entry() {
             vec!["sets the same thing as [[vary]] #1 (motor(joint_a))"],
         ),
         (
-            "bad_entry.toml",
-            &with_bad,
-            motor("[\"bad\"]"),
-            "#1",
-            vec!["parameter \"motor\", entry \"bad\"", "voltage"],
-        ),
-        (
             "name_for_a_ratio.toml",
             &with_cat,
             "[[vary]]\nparameter = \"gear_ratio\"\njoint = \"joint_a\"\nvalues = [\"flat45\"]\n"
@@ -781,4 +774,15 @@ fn bad_motor_parameters_name_the_file_the_parameter_and_the_entry() {
             assert!(e.contains(x), "{name}: expected {x:?} in {e:?}");
         }
     }
+    // A bad catalogue entry is refused when the catalogue is read, whoever uses it, naming the
+    // catalogue file and the entry.
+    let p = sweep_file(dir.path(), "bad_entry.toml", &with_bad, &motor("[\"bad\"]"));
+    let e = SweepFile::read(&p)
+        .err()
+        .expect("a bad entry is accepted")
+        .to_string();
+    assert!(
+        e.contains("badcat.toml: [bad]") && e.contains("voltage"),
+        "{e}"
+    );
 }

@@ -528,8 +528,9 @@ fn motor_torque_goes_with_an_actuator_on_a_free_joint() {
 
 /// A URDF's ROS `<transmission>` (tests/data/transmission_arm.urdf: a
 /// `transmission_interface/SimpleTransmission` with `<mechanicalReduction>100` on "shoulder",
-/// and `<dynamics friction="0.3">` there) supplies the ratio and the joint-side friction of an
-/// actuator table that gives neither; the table's own keys override both.
+/// and `<dynamics damping="0.1" friction="0.3">` there) supplies the ratio and the joint-side
+/// friction and damping of an actuator table that gives none; the table's own keys override
+/// them.
 #[test]
 fn a_urdf_transmission_supplies_the_ratio_and_the_scenario_overrides_it() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
@@ -545,11 +546,13 @@ fn a_urdf_transmission_supplies_the_ratio_and_the_scenario_overrides_it() {
     let from_urdf = actuator("").unwrap().unwrap();
     assert_eq!(from_urdf.ratio, 100.0);
     assert_eq!(from_urdf.joint_friction, 0.3);
-    let own = actuator("ratio = 30\njoint_friction = 0.1\n")
+    assert_eq!(from_urdf.joint_damping, 0.1);
+    let own = actuator("ratio = 30\njoint_friction = 0.1\njoint_damping = 0\n")
         .unwrap()
         .unwrap();
     assert_eq!(own.ratio, 30.0);
     assert_eq!(own.joint_friction, 0.1);
+    assert_eq!(own.joint_damping, 0.0);
     // Without a transmission for the joint, the table must give the ratio.
     let e = ScenarioFile::parse(
         &text("")
@@ -570,10 +573,12 @@ fn a_urdf_transmission_supplies_the_ratio_and_the_scenario_overrides_it() {
     );
 }
 
-/// The joint-side friction f enters a prescribed joint's motor torque as the gearbox's output
-/// τ + f sign(q̇): turning at a constant 0.3 rad/s without gravity the joint's effort is 0 (a
-/// rigid body turning steadily about a fixed axis needs no moment along it), so the motor's
-/// torque is the friction's alone, f/(N η), while without f it is 0 (to rounding).
+/// The joint-side friction f and damping d (the URDF's `<dynamics damping="0.1"
+/// friction="0.3">` on "shoulder") enter a prescribed joint's motor torque through the
+/// gearbox's output τ + f sign(q̇) + d q̇: turning at a constant 0.3 rad/s without gravity the
+/// joint's effort is 0 (a rigid body turning steadily about a fixed axis needs no moment along
+/// it), so the motor's torque is (f + d q̇)/(N η) alone, while without them it is 0 (to
+/// rounding).
 #[test]
 fn joint_friction_adds_to_a_prescribed_joints_motor_torque() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
@@ -586,8 +591,8 @@ fn joint_friction_adds_to_a_prescribed_joints_motor_torque() {
         let r = kinetostat::run::simulate(Arc::new(f.model), f.scenario, &[]).unwrap();
         r.sizing.joints[j].actuator.clone().unwrap()
     };
-    let (with, without) = (peak(""), peak("joint_friction = 0\n"));
-    let f = 0.3 / (100.0 * 0.8);
+    let (with, without) = (peak(""), peak("joint_friction = 0\njoint_damping = 0\n"));
+    let f = (0.3 + 0.1 * 0.3) / (100.0 * 0.8);
     assert!(
         (with.peak_torque.value - f).abs() < 1e-12,
         "{:?}",
