@@ -46,13 +46,34 @@ use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// One efficiency, or the two of a gearbox whose efficiency depends on the power's direction.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Efficiency {
     /// The same both ways.
     One(f64),
     /// [driving (motor to joint), back-driven (joint to motor)].
     Two([f64; 2]),
+}
+
+impl<'de> Deserialize<'de> for Efficiency {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            One(f64),
+            Many(Vec<f64>),
+        }
+        let shape = "efficiency is one number, or two: [driving, back-driven]";
+        match Raw::deserialize(d).map_err(|_| D::Error::custom(shape))? {
+            Raw::One(e) => Ok(Efficiency::One(e)),
+            Raw::Many(v) if v.len() == 2 => Ok(Efficiency::Two([v[0], v[1]])),
+            Raw::Many(v) => Err(D::Error::custom(format!(
+                "{shape}; got {} numbers",
+                v.len()
+            ))),
+        }
+    }
 }
 
 impl Default for Efficiency {
@@ -432,7 +453,7 @@ impl Catalogue {
                         toml::Value::Table(probe)
                             .try_into()
                             .map_err(|e: toml::de::Error| {
-                                Error::scenario(&at, e.to_string().trim_end().to_string())
+                                Error::scenario(&at, e.to_string().trim_end().replace('\n', " "))
                             })?;
                     a.validate(&at)?;
                     entries.insert(name, t);
@@ -532,7 +553,7 @@ impl Catalogue {
         let a: Actuator = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| {
-                Error::scenario(at, e.to_string().trim_end().to_string())
+                Error::scenario(at, e.to_string().trim_end().replace('\n', " "))
             })?;
         a.validate(at)?;
         Ok(a)

@@ -334,6 +334,20 @@ fn values_of(v: &VarySpec, ctx: &str) -> Result<Vec<f64>> {
     if let Some(x) = values.iter().find(|x| !x.is_finite()) {
         return Err(Error::scenario(ctx, format!("value {x} is not finite")));
     }
+    // Values no run could take are refused here, before any run (each run checks them too).
+    let (positive, what) = match v.parameter.as_str() {
+        "gear_ratio" => (true, "a gear ratio must be positive"),
+        "link_mass" => (true, "a link mass must be positive"),
+        "time_scale" => (true, "a time scale must be positive"),
+        _ => (false, ""),
+    };
+    if !what.is_empty()
+        && let Some(x) = values
+            .iter()
+            .find(|x| if positive { **x <= 0.0 } else { **x < 0.0 })
+    {
+        return Err(Error::scenario(ctx, format!("value {x}: {what}")));
+    }
     Ok(values)
 }
 

@@ -203,6 +203,11 @@ fn bad_actuator_numbers_are_refused() {
             "kt = 0.05\nvoltage = 24",
             "unknown field `voltage`",
         ),
+        (
+            "efficiency = [0.9, 0.8]",
+            "efficiency = [0.9, 0.8, 0.7]",
+            "efficiency is one number, or two: [driving, back-driven]; got 3 numbers",
+        ),
     ] {
         let text = scenario(0.1, 400.0).replace(from, to);
         let e = ScenarioFile::parse(&text, "actuator.toml", Some(&dir), RobotSource::Files)
@@ -321,6 +326,17 @@ fn a_gear_ratio_sweep_runs_each_ratio() {
         e.contains("joint \"joint_b\" has no actuator in the base scenario"),
         "{e}"
     );
+    // A ratio no run could take is refused when the sweep is read.
+    std::fs::write(
+        dir.join("negative.toml"),
+        "scenario = \"base.toml\"\n[[vary]]\nparameter = \"gear_ratio\"\njoint = \"joint_a\"\nvalues = [5.0, -5.0]\n",
+    )
+    .unwrap();
+    let e = kinetostat::sweep::SweepFile::read(&dir.join("negative.toml"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("value -5: a gear ratio must be positive"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
