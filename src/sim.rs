@@ -1433,7 +1433,8 @@ impl Friction {
     /// |λ_i| ≤ F_i dt, the couplings' rows theirs without a bound, so that the new velocities
     /// `v = v* + A⁻¹ Rᵀ λ` (A rapier's augmented mass of the step: the mass matrix with the
     /// armature and dt times the damping) satisfy Coulomb's law: where the bound holds the joint
-    /// its velocity is exactly zero (it sticks), elsewhere λ_i = −F_i dt sign(v_i) (it slips),
+    /// its velocity is zero (it sticks: exactly for one joint, to the Gauss–Seidel's rounding
+    /// where couplings share the solve), elsewhere λ_i = −F_i dt sign(v_i) (it slips),
     /// and the couplings keep their velocities. λ is found by projected Gauss–Seidel on
     /// `R A⁻¹ Rᵀ`, exact in one pass for one joint. The positions move by `dt·Δv`, which is the
     /// step rapier would have taken with the impulse in it, and `λ_i / dt` is the friction's

@@ -466,3 +466,72 @@ fn a_ball_screw_lifts_at_the_closed_forms_acceleration() {
         );
     }
 }
+
+/// Coulomb friction on a leader that two `<mimic>` followers follow
+/// (tests/data/mimic_three_fingers.urdf: right = −left + 0.002, third = 2 left; masses 0.1,
+/// 0.1, 0.2 kg on horizontal slides): the friction F on the leader's coordinate decelerates the
+/// three together at F / (0.1 + 0.1 + 2² · 0.2) = F / 1 kg, from v₀ = 0.2 m/s to rest at
+/// t = v₀ / a = 0.4 s, where they stay, the couplings kept.
+#[test]
+fn friction_on_a_mimic_leader_moves_its_followers_with_it() {
+    let urdf = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/mimic_three_fingers.urdf"),
+    )
+    .unwrap();
+    let f: f64 = 0.5;
+    let steps = run(
+        &urdf,
+        &format!(
+            "robot = \"g.urdf\"\ndt = 1e-3\nduration = 0.6\n[joints.left_finger_joint]\npassive = true\nv0 = 0.2\n[joints.left_finger_joint.actuator]\nratio = 1\njoint_friction = {f}\n"
+        ),
+    );
+    let a = f / (0.1 + 0.1 + 4.0 * 0.2);
+    let stop = (0.2 / (a * 1e-3)).round() as usize;
+    for r in &steps {
+        let [l, rt, th] = [r.joints[1], r.joints[2], r.joints[3]];
+        // The couplings hold at every step (rapier's solve and the friction's rows together).
+        assert!(
+            (rt.position - (-l.position + 0.002)).abs() < 1e-12,
+            "step {}",
+            r.step
+        );
+        assert!(
+            (th.position - 2.0 * l.position).abs() < 1e-12,
+            "step {}",
+            r.step
+        );
+        if r.step < stop {
+            assert!(
+                rel(l.acceleration, -a) < 1e-9,
+                "step {}: q̈ {}",
+                r.step,
+                l.acceleration
+            );
+        } else if r.step == stop {
+            // The last step's velocity, 0.2 − 400 dt a, is zero but for the sum's rounding.
+            assert!(
+                l.velocity.abs() < 1e-12,
+                "step {}: q̇ {}",
+                r.step,
+                l.velocity
+            );
+        } else {
+            // At rest: the coupled rows are solved by Gauss–Seidel to rounding (1e-15 of the
+            // friction's impulse), so the leader's velocity is zero to about 1e-17 m/s, and
+            // over the 0.2 s left it moves less than 1e-15 m.
+            assert!(
+                l.velocity.abs() < 1e-15,
+                "step {}: still moving, q̇ {}",
+                r.step,
+                l.velocity
+            );
+            let at_stop = steps[stop].joints[1].position;
+            assert!(
+                (l.position - at_stop).abs() < 1e-15,
+                "step {}: drifted",
+                r.step
+            );
+        }
+    }
+}
