@@ -31,6 +31,7 @@ fn bench(c: &mut Criterion) {
         viscous: 1e-5,
         coulomb: 1e-3,
         joint_friction: 0.0,
+        joint_damping: 0.0,
         envelope_points: None,
     });
     let mut g = c.benchmark_group("seed_run_sizing");
