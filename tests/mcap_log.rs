@@ -37,7 +37,10 @@ use std::sync::Arc;
 
 /// A fresh file path for one test, in a folder of this test process.
 fn tmp_path(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kinetostat-mcap-log-{}", std::process::id()));
+    // A folder per test: one test's cleanup must not remove the folder another is writing in
+    // (the tests run in parallel).
+    let dir =
+        std::env::temp_dir().join(format!("kinetostat-mcap-log-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("cannot create the temp dir");
     let p = dir.join(format!("{name}.mcap"));
     let _ = std::fs::remove_file(&p);
