@@ -42,6 +42,7 @@
 //! τ_m / k_t, and the gearbox's output the joint's effort plus f sign q̇ + d q̇, as on a
 //! prescribed joint.
 
+use crate::compiled::sign;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -386,18 +387,6 @@ impl Actuator {
         } else {
             f64::NEG_INFINITY
         })
-    }
-}
-
-/// sign(x), 0 at 0.
-#[inline]
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
     }
 }
 

@@ -226,7 +226,7 @@ impl F1 {
 
 /// −1, 0 or 1.
 #[inline]
-fn sign(x: f64) -> f64 {
+pub(crate) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {

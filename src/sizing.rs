@@ -59,7 +59,7 @@ impl Peak {
 
 /// An f64 in JSON that may be infinite: a number, or "inf", "-inf", "nan" (JSON has no
 /// infinity, and serde_json would write null, which does not read back).
-mod non_finite {
+pub(crate) mod non_finite {
     use serde::{Deserialize, Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {

@@ -1215,20 +1215,6 @@ pub struct Worst {
     pub labels: Vec<Option<String>>,
 }
 
-/// An f64 that may be infinite, as the sizing report writes its margins: a number, or "inf",
-/// "-inf", "nan" (JSON has none of them; serde_json would write null).
-fn non_finite<S: serde::Serializer>(x: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    if x.is_finite() {
-        s.serialize_f64(*x)
-    } else if x.is_nan() {
-        s.serialize_str("nan")
-    } else if *x > 0.0 {
-        s.serialize_str("inf")
-    } else {
-        s.serialize_str("-inf")
-    }
-}
-
 /// The best actuator choice of one joint over a sweep: of the finished runs that give the
 /// joint's actuator at least one verdict, the run that passes every one of them with the
 /// largest smallest margin (see [`SweepResult::best`]).
@@ -1252,7 +1238,7 @@ pub struct Best {
     pub ratio: f64,
     /// The chosen run's smallest margin over the joint's actuator verdicts (−∞, JSON's
     /// "-inf", where an operating point lies where the envelope allows no torque).
-    #[serde(serialize_with = "non_finite")]
+    #[serde(serialize_with = "crate::sizing::non_finite::serialize")]
     pub margin: f64,
     /// The verdict that gives it, as [`crate::sizing::ActuatorSizing::checks`] names it.
     pub limiting: &'static str,

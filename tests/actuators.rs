@@ -11,46 +11,15 @@ use std::f64::consts::PI;
 use std::path::Path;
 use std::sync::Arc;
 
-const N: f64 = 50.0;
-const ETA_D: f64 = 0.9;
-const ETA_B: f64 = 0.8;
-const J: f64 = 2e-6 + 1e-6;
-const CV: f64 = 1e-5;
-const CC: f64 = 1e-3;
-const KT: f64 = 0.05;
-const R: f64 = 1.5;
+#[path = "common/seed_actuator.rs"]
+mod seed_actuator;
+use seed_actuator::{CC, CV, ETA_B, ETA_D, J, KT, N, R};
+
 const DT: f64 = 1e-4;
 const T: f64 = 1.5;
 
 fn scenario(peak_torque: f64, no_load_speed: f64) -> String {
-    format!(
-        r#"robot = "three_member.urdf"
-dt = {DT}
-duration = {T}
-limits = "warn"
-[joints.joint_a]
-motion = "-0.4*cos(PI*t/2)^2"
-[joints.joint_a.actuator]
-ratio = {N}
-efficiency = [{ETA_D}, {ETA_B}]
-rotor_inertia = 2e-6
-gear_inertia = 1e-6
-viscous = {CV}
-coulomb = {CC}
-kt = {KT}
-resistance = {R}
-peak_torque = {peak_torque}
-rated_torque = 0.04
-no_load_speed = {no_load_speed}
-[joints.joint_b]
-motion = "1.2 - 8*t^3"
-[[loads]]
-link = "gripper_d"
-force = [2.0, -3.0, 4.0]
-[log]
-enabled = false
-"#
-    )
+    seed_actuator::scenario(DT, T, peak_torque, no_load_speed)
 }
 
 // The laws and their derivatives, differentiated by hand.

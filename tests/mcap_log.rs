@@ -2129,44 +2129,15 @@ fn every_compression_holds_the_same_messages() {
 // ---------------------------------------------------------------------------------------------
 
 // The seed arm with a gearbox and motor on joint A (the scenario of tests/actuators.rs).
-const ACT_N: f64 = 50.0;
-const ACT_ETA_D: f64 = 0.9;
-const ACT_ETA_B: f64 = 0.8;
-const ACT_J: f64 = 2e-6 + 1e-6;
-const ACT_CV: f64 = 1e-5;
-const ACT_CC: f64 = 1e-3;
-const ACT_KT: f64 = 0.05;
-const ACT_R: f64 = 1.5;
+#[path = "common/seed_actuator.rs"]
+mod seed_actuator;
+use seed_actuator::{
+    CC as ACT_CC, CV as ACT_CV, ETA_B as ACT_ETA_B, ETA_D as ACT_ETA_D, J as ACT_J, KT as ACT_KT,
+    N as ACT_N, R as ACT_R,
+};
 
 fn actuated_seed_scenario(dt: f64, duration: f64) -> String {
-    format!(
-        r#"robot = "three_member.urdf"
-dt = {dt}
-duration = {duration}
-limits = "warn"
-[joints.joint_a]
-motion = "-0.4*cos(PI*t/2)^2"
-[joints.joint_a.actuator]
-ratio = {ACT_N}
-efficiency = [{ACT_ETA_D}, {ACT_ETA_B}]
-rotor_inertia = 2e-6
-gear_inertia = 1e-6
-viscous = {ACT_CV}
-coulomb = {ACT_CC}
-kt = {ACT_KT}
-resistance = {ACT_R}
-peak_torque = 0.1
-rated_torque = 0.04
-no_load_speed = 400.0
-[joints.joint_b]
-motion = "1.2 - 8*t^3"
-[[loads]]
-link = "gripper_d"
-force = [2.0, -3.0, 4.0]
-[log]
-enabled = false
-"#
-    )
+    seed_actuator::scenario(dt, duration, 0.1, 400.0)
 }
 
 /// The motor's side by hand, from the joint's effort τ, velocity q̇ and acceleration q̈ (the
