@@ -490,6 +490,20 @@ impl Sweep {
                     )
                 })
             };
+            // The joint a gear_ratio or motor parameter names, which must have an actuator.
+            let actuated = |what: &Option<String>, hint: &str| -> Result<(String, usize)> {
+                let jname = need(what, "joint")?;
+                let joint = model.require_joint(&jname, &ctx)?;
+                if scenario.actuators.get(joint).is_none_or(|a| a.is_none()) {
+                    return Err(Error::scenario(
+                        &ctx,
+                        format!(
+                            "joint \"{jname}\" has no actuator in the base scenario: give it [joints.{jname}.actuator]{hint}"
+                        ),
+                    ));
+                }
+                Ok((jname, joint))
+            };
             let (parameter, auto) = match v.parameter.as_str() {
                 "payload" => {
                     let lname = need(&v.link, "link")?;
@@ -567,32 +581,17 @@ impl Sweep {
                     (Parameter::LinkMass { link }, format!("link_mass({lname})"))
                 }
                 "gear_ratio" => {
-                    let jname = need(&v.joint, "joint")?;
-                    let joint = model.require_joint(&jname, &ctx)?;
-                    if scenario.actuators.get(joint).is_none_or(|a| a.is_none()) {
-                        return Err(Error::scenario(
-                            &ctx,
-                            format!(
-                                "joint \"{jname}\" has no actuator in the base scenario: give it [joints.{jname}.actuator]"
-                            ),
-                        ));
-                    }
+                    let (jname, joint) = actuated(&v.joint, "")?;
                     (
                         Parameter::GearRatio { joint },
                         format!("gear_ratio({jname})"),
                     )
                 }
                 "motor" => {
-                    let jname = need(&v.joint, "joint")?;
-                    let joint = model.require_joint(&jname, &ctx)?;
-                    if scenario.actuators.get(joint).is_none_or(|a| a.is_none()) {
-                        return Err(Error::scenario(
-                            &ctx,
-                            format!(
-                                "joint \"{jname}\" has no actuator in the base scenario: give it [joints.{jname}.actuator] (or actuator = \"ENTRY\"), whose entry each row replaces"
-                            ),
-                        ));
-                    }
+                    let (jname, joint) = actuated(
+                        &v.joint,
+                        " (or actuator = \"ENTRY\"), whose entry each row replaces",
+                    )?;
                     let names = names_of(v, &ctx)?;
                     let cat = &base.catalogue;
                     if cat.entries.is_empty() {
