@@ -285,7 +285,9 @@ impl ScenarioFile {
         let strict =
             spec.strict_inertia.unwrap_or(false) || spec.allow_nonphysical_inertia == Some(false);
         let repair = spec.repair_inertia.unwrap_or(false);
-        if strict && repair {
+        // The command line beats the file: a conflict in the file matters only when no
+        // policy was given there.
+        if strict && repair && inertia.is_none() {
             return Err(Error::scenario(
                 name,
                 "strict_inertia (or allow_nonphysical_inertia = false) and repair_inertia ask for opposite things; give one",

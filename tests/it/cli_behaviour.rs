@@ -615,8 +615,8 @@ fn exit_statuses() {
 }
 
 /// `strict_inertia` and `repair_inertia` ask for opposite things: both in a file is refused
-/// (status 1, naming the file and both keys), both on the command line is a usage error
-/// (status 2).
+/// (status 1, naming the file and both keys) unless the command line chooses one (the command
+/// line beats the file), and both on the command line is a usage error (status 2).
 #[test]
 fn strict_and_repair_inertia_conflict() {
     let dir = TempDir::new("cli-inertia-conflict");
@@ -640,6 +640,15 @@ fn strict_and_repair_inertia_conflict() {
             && err.contains("opposite"),
         "{err}"
     );
+    // The command line chooses: the same file then runs (the seed's tensors are physical, so
+    // either policy loads them unchanged).
+    for flag in ["--strict-inertia", "--repair-inertia"] {
+        let out = kinetostat(
+            &dir.0,
+            &["simulate", "--scenario", sc.to_str().unwrap(), "-q", flag],
+        );
+        assert_eq!(out.status.code(), Some(0), "{flag}: {}", text(&out.stderr));
+    }
     let out = kinetostat(
         &dir.0,
         &[

@@ -10,10 +10,12 @@
 //! rapier integrates the free joints by semi-implicit Euler, `v_{n+1} = v_n + dt·a(t_n, q_n, v_n)`,
 //! `q_{n+1} = q_n + dt·v_{n+1}` (src/dynamics/sim.rs: the prescribed joints enter with their laws'
 //! accelerations at t_n and their secant velocities over the step): first order. A free joint's
-//! reported velocity is `v_n`, within `O(dt)` of the true one at t_n, and its acceleration
-//! `(v_{n+1} − v_n)/dt`; the reaction wrenches are computed from them (inverse dynamics), so they
-//! too converge as `O(dt)`, and so does the power balance. Every check below therefore runs at
-//! dt = 1e-3 and dt = 1e-4 and asserts:
+//! reported velocity is `v_n`, within `O(dt)` of the true one at t_n, and its acceleration is
+//! the dynamics' own at the reported state (src/dynamics/sim/explicit.rs); the reaction wrenches
+//! are computed from them (inverse dynamics), so they converge with the state as `O(dt)`, and so
+//! does the power balance. A passive joint's own actuation is its damping torque `−d·q̇` of the
+//! reported state to rounding, whatever the step: that is asserted to rounding. Every other
+//! check below runs at dt = 1e-3 and dt = 1e-4 and asserts:
 //!
 //! * **order**: the error shrinks at least 5-fold for the 10-fold smaller step. Order one gives
 //!   10 asymptotically; 5 leaves room for the `O(dt²)` remainder still present at dt = 1e-3.
@@ -55,6 +57,12 @@ const RK4_SUBSTEPS: usize = 10;
 const REF_SAMPLE: f64 = 1e-4;
 /// The smallest error ratio between dt = 1e-3 and dt = 1e-4 accepted as first order.
 const MIN_RATIO: f64 = 5.0;
+/// Rounding of a passive joint's actuation, relative to the torque scale of its chain: one
+/// Newton–Euler pass over a few links sums some tens of products, each within ε = 2.2e-16 of
+/// its magnitude, and the accelerations come from one solve with the mass matrix (condition
+/// number below 10² for these chains): 2.2e-16 · 10 · 10² ≈ 2e-13. Before the accelerations were
+/// those of the reported state, the residue was 1e-4 to 1e-3 of the scale at dt = 1e-3.
+const PASSIVE_ROUNDING: f64 = 2e-13;
 
 fn robots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots")
@@ -261,7 +269,7 @@ fn check_convergence(what: &str, errs: [f64; 2], c: f64) {
 /// velocity error integrated into the position over `T`, and doubled for the part of the error
 /// that the state feeds back through `acc` over the run:
 ///   `C_v = 2 · T/2 · max|q⃛|`,  `C_q = 2 · T/2 · (max|q̈| + T·max|q⃛|)`.
-/// The reported acceleration `(v_{n+1} − v_n)/dt` is `acc(t_n, q_n, v_n)` exactly, so its
+/// The reported acceleration is `acc(t_n, q_n, v_n)` exactly (src/dynamics/sim/explicit.rs), so its
 /// error is `|∂acc/∂q|·e_q + |∂acc/∂q̇|·e_v`, and that of `y` follows by the chain rule:
 ///   `C_y = max_t (|∂y/∂q + ∂y/∂q̈ ∂acc/∂q|·C_q + |∂y/∂q̇ + ∂y/∂q̈ ∂acc/∂q̇|·C_v)`,
 /// the partial derivatives by central differences (step 1e-6) along the truth.
@@ -269,7 +277,6 @@ struct Bounds {
     c_q: f64,
     c_v: f64,
     c_y: f64,
-    max_qdd: f64,
 }
 
 impl Solution {
@@ -298,12 +305,7 @@ impl Solution {
             let y_a = (out(t, (q, v, a + h)) - out(t, (q, v, a - h))) / (2.0 * h);
             c_y = c_y.max((y_q + y_a * a_q).abs() * c_q + (y_v + y_a * a_v).abs() * c_v);
         }
-        Bounds {
-            c_q,
-            c_v,
-            c_y,
-            max_qdd,
-        }
+        Bounds { c_q, c_v, c_y }
     }
 }
 
@@ -378,7 +380,7 @@ fn cart_pendulum_swing_and_cart_force() {
         let (et, at_t) = max_err(&s, |s| s.qf - reference.at(s.t).0);
         let (ef, at_f) = max_err(&s, |s| s.tau_k - cart_force(s.t, reference.at(s.t)));
         // The pivot is frictionless: its actuation (the moment the cart exerts on the bob
-        // about the axis) is zero up to the O(dt) of the extracted acceleration.
+        // about the axis) is zero to rounding.
         let (ep, at_p) = max_err(&s, |s| s.tau_f);
         let last = s.last().unwrap();
         theta_end[i] = last.qf;
@@ -393,17 +395,14 @@ fn cart_pendulum_swing_and_cart_force() {
     }
     check_convergence("cart-pendulum theta", e_theta, bounds.c_q);
     check_convergence("cart force F", e_force, bounds.c_y);
-    // The pivot is frictionless and nothing drives it: its actuation is zero but for the
-    // timing of the cart's acceleration within a step. The bob's equation has no cart-velocity
-    // term, so a shift of the cart's acceleration by up to one step, m·l·cos θ·dt·max|x⃛|
-    // (x⃛ = −5.4 cos 3t, max 5.4 m/s³), is the only first-order effect: doubled, the a-priori
-    // C_p = 2·m·l·5.4 = 5.4 N·m/s.
-    let c_pivot = 2.0 * BOB_M * BOB_L * 5.4;
+    // The pivot is frictionless and nothing drives it: its actuation is zero to rounding of
+    // the bob's gravity moment m·g·l, at either step.
+    let scale = BOB_M * G * BOB_L;
     for (e, dt) in e_pivot.into_iter().zip(DTS) {
         assert!(
-            e <= c_pivot * dt,
-            "pivot actuation {e:.3e} N*m at dt = {dt:e}, above C_p*dt = {:.3e}",
-            c_pivot * dt
+            e <= PASSIVE_ROUNDING * scale,
+            "pivot actuation {e:.3e} N*m at dt = {dt:e}, above rounding {:.3e}",
+            PASSIVE_ROUNDING * scale
         );
     }
     // θ(1 s) at dt = 1e-4 is the published value within its three digits and the run's error.
@@ -581,24 +580,14 @@ fn double_pendulum_free_elbow_under_prescribed_shoulder() {
     }
     check_convergence("double pendulum q2", e_q, bounds.c_q);
     check_convergence("shoulder torque tau1", e_tau, bounds.c_y);
-    // The elbow is free and undamped: its actuation is zero but for what the shoulder's step
-    // does differently from its law. rapier moves the shoulder with the secant velocity over
-    // the step, off q̇1 by up to dt/2·max|q̈1|, which enters the elbow through m2 h' q̇1²
-    // (2·m2·|h'|·|q̇1|·dt/2·|q̈1|), and with q̈1 taken at one end of the step, off by up to
-    // dt·max|q⃛1|, through M12 = K2 + m2 h. With |h'|, |h| ≤ √(A² + B²), max|q̇1| = 1,
-    // max|q̈1| = 2, max|q⃛1| = 4, doubled: the a-priori C_e.
-    let hmax = {
-        let a = D2.0 * C2.0 + D2.2 * C2.2;
-        let b = D2.0 * C2.2 - D2.2 * C2.0;
-        (a * a + b * b).sqrt()
-    };
-    let k2 = I2 + M2 * (C2.0 * C2.0 + C2.2 * C2.2);
-    let c_elbow = 2.0 * (M2 * hmax * 1.0 * 2.0 + (k2 + M2 * hmax) * 4.0);
+    // The elbow is free and undamped: its actuation is zero to rounding of the chain's
+    // gravity moment, at either step.
+    let scale = G * (M1 * 0.25 + M2 * 0.7);
     for (e, dt) in e_elbow.into_iter().zip(DTS) {
         assert!(
-            e <= c_elbow * dt,
-            "elbow actuation {e:.3e} N*m at dt = {dt:e}, above C_e*dt = {:.3e}",
-            c_elbow * dt
+            e <= PASSIVE_ROUNDING * scale,
+            "elbow actuation {e:.3e} N*m at dt = {dt:e}, above rounding {:.3e}",
+            PASSIVE_ROUNDING * scale
         );
     }
 }
@@ -697,20 +686,10 @@ fn energy_bound(scale: f64) -> f64 {
     c / scale
 }
 
-/// The a-priori constant of the damped elbow's `|actuation + d q̇2|`: rapier's damping acts on
-/// the step's end velocity, `d·v_{n+1} = d·(v_n + dt·q̈2)` (test (d)'s docs), so the difference is
-/// `d·dt·|q̈2| ≤ d·max|q̈2|·dt` on the truth's acceleration, doubled for the O(dt) error of the
-/// run's own q̈2 (which [`Solution::bounds`] bounds by far less than max|q̈2| here).
-fn damping_bound() -> f64 {
-    let acc = elbow_acc(ELBOW_DAMPING);
-    let truth = Solution::reference(&acc, ELBOW_START);
-    let b = truth.bounds(&acc, &shoulder_torque);
-    2.0 * ELBOW_DAMPING * b.max_qdd
-}
-
 /// (d) The damped elbow's actuation (what the upper arm exerts on the forearm about the axis)
-/// is its damping torque −d q̇2, to O(dt): measured, rapier's damping acts on the step's end
-/// velocity, d·v_{n+1} = d·(v_n + dt·q̈2), which is what most of the difference is (printed).
+/// is its damping torque −d q̇2 of the reported state, to rounding, at either step (rapier's
+/// implicit damping acts on the step's end velocity; the reported acceleration is the state's
+/// own, src/dynamics/sim/explicit.rs).
 #[test]
 fn passive_joint_actuation_is_its_damping() {
     let mut errs = [0.0; 2];
@@ -720,19 +699,21 @@ fn passive_joint_actuation_is_its_damping() {
             .iter()
             .map(|s| (ELBOW_DAMPING * s.vf).abs())
             .fold(0.0, f64::max);
-        // Diagnostic only: the same against the damping at the end of the step, d·v_{n+1}.
-        let next = s
-            .windows(2)
-            .map(|w| (w[0].tau_f + ELBOW_DAMPING * w[1].vf).abs())
-            .fold(0.0, f64::max);
         println!(
             "dt = {:e}: max|elbow actuation + d qd2| {e:.3e} N*m at t = {at:.4} (max|d qd2| \
-             {peak:.3e}; against d v_(n+1): {next:.3e})",
+             {peak:.3e})",
             DTS[i]
         );
         errs[i] = e;
     }
-    check_convergence("passive actuation + d qd", errs, damping_bound());
+    let scale = G * (M1 * 0.25 + M2 * 0.7);
+    for (e, dt) in errs.into_iter().zip(DTS) {
+        assert!(
+            e <= PASSIVE_ROUNDING * scale,
+            "damped elbow: |actuation + d qd2| {e:.3e} N*m at dt = {dt:e}, above rounding {:.3e}",
+            PASSIVE_ROUNDING * scale
+        );
+    }
 }
 
 /// (e) robots/cart_pendulum.toml loads and runs through the scenario-file reader, and ends at

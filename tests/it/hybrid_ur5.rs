@@ -70,7 +70,11 @@ axes = "link"
 /// joints' |actuation + d·q̇| (the motor carries nothing), and of the prescribed joints'
 /// |actuation − actuation_ref|; and the reference's max |q̈| and max |q⃛| over the wrist joints
 /// (q⃛ by differences of q̈ between instants).
-fn errors(dt: f64) -> ((f64, f64, f64, f64), (f64, f64)) {
+/// (position, velocity, passive actuation, prescribed actuation) errors, and the reference's
+/// (max|q̈|, max|q⃛|, max|prescribed actuation|).
+type Errors = ((f64, f64, f64, f64), (f64, f64, f64));
+
+fn errors(dt: f64) -> Errors {
     let (model, scenario) = case(dt);
     let gravity = scenario.gravity;
     let wrist: Vec<usize> = ["wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
@@ -85,7 +89,7 @@ fn errors(dt: f64) -> ((f64, f64, f64, f64), (f64, f64)) {
     assert_eq!(reference.kind(), ReferenceKind::ForwardDynamics);
     let mut sim = Simulation::new(model.clone(), scenario).unwrap();
     let (mut eq, mut ev, mut ed, mut ea) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let (mut max_acc, mut max_jerk) = (0.0f64, 0.0f64);
+    let (mut max_acc, mut max_jerk, mut scale) = (0.0f64, 0.0f64, 0.0f64);
     let mut prev_acc: Option<Vec<f64>> = None;
     sim.run(|r| {
         let refw = reference.at(&model, &gravity, r)?.to_vec();
@@ -109,43 +113,50 @@ fn errors(dt: f64) -> ((f64, f64, f64, f64), (f64, f64)) {
         }
         for &j in &arm {
             ea = ea.max((r.wrenches[j].actuation - refw[j].actuation).abs());
+            scale = scale.max(refw[j].actuation.abs());
         }
         Ok(())
     })
     .unwrap();
-    ((eq, ev, ed, ea), (max_acc, max_jerk))
+    ((eq, ev, ed, ea), (max_acc, max_jerk, scale))
 }
 
 #[test]
 fn the_ur5_with_a_passive_wrist_converges_to_the_reference_at_first_order() {
-    let (coarse, _) = errors(1e-3);
-    let (fine, (max_acc, max_jerk)) = errors(1e-4);
+    let (coarse, (_, _, scale)) = errors(1e-3);
+    let (fine, (max_acc, max_jerk, _)) = errors(1e-4);
     // The a-priori first-order constants from the reference's motion (the derivation is
     // tests/it/hybrid.rs's `Solution::bounds`): semi-implicit Euler's one-step defects are
     // dt²/2·q⃛ in velocity and dt²/2·q̈ in position; summed over T/dt steps without
     // amplification, the velocity error integrated over T, doubled for the part the state
-    // feeds back: C_v = T·max|q⃛|, C_q = T·(max|q̈| + T·max|q⃛|), T = 1 s. The passive
-    // actuation's constant is not derived here: on the single damped elbow of
-    // tests/it/hybrid.rs it is 2·d·max|q̈|, but across the coupled three-joint wrist the
-    // measured 7.2e-3 at dt = 1e-3 is above that (2.9e-3), so the coupling enters; it keeps
-    // the order check, as do the prescribed joints' actuations.
+    // feeds back: C_v = T·max|q⃛|, C_q = T·(max|q̈| + T·max|q⃛|), T = 1 s. The prescribed
+    // joints' actuations keep the order check (their constant would need the wrist's
+    // sensitivity through the whole arm). The passive wrist's actuation is its damping torque
+    // of the reported state to rounding (src/dynamics/sim/explicit.rs), checked apart below.
     let t_end = 1.0;
     let c_v = t_end * max_jerk;
     let c_q = t_end * (max_acc + t_end * max_jerk);
     println!(
         "reference: max|q̈| {max_acc:.3e}, max|q⃛| {max_jerk:.3e}; C_q {c_q:.3e}, C_v {c_v:.3e}"
     );
-    let bounds = [Some(c_q), Some(c_v), None, None];
+    let bounds = [Some(c_q), Some(c_v), None];
+    // Rounding, relative to the arm's largest actuation: a Newton–Euler pass over the UR5's
+    // eleven links sums about a hundred products (ε = 2.2e-16 each) and the accelerations come
+    // from one solve with the wrist's 3×3 mass matrix: 2e-13 of the scale is some ten times
+    // what a sum of that length can lose. Before, the residue was 7e-3 N·m at dt = 1e-3.
+    let rounding = 2e-13 * scale;
+    for (e, dt) in [(coarse.2, 1e-3), (fine.2, 1e-4)] {
+        assert!(
+            e <= rounding,
+            "passive wrist: |actuation + d q̇| {e:.3e} N·m at dt = {dt:e}, above rounding \
+             {rounding:.3e} (2e-13 of {scale:.3} N·m)"
+        );
+    }
     println!("UR5, passive damped wrist: dt = 1e-3: {coarse:?}; dt = 1e-4: {fine:?}");
-    let names = [
-        "wrist position",
-        "wrist velocity",
-        "passive actuation + d q̇",
-        "prescribed actuation",
-    ];
-    let c = [coarse.0, coarse.1, coarse.2, coarse.3];
-    let f = [fine.0, fine.1, fine.2, fine.3];
-    for k in 0..4 {
+    let names = ["wrist position", "wrist velocity", "prescribed actuation"];
+    let c = [coarse.0, coarse.1, coarse.3];
+    let f = [fine.0, fine.1, fine.3];
+    for k in 0..3 {
         // First order: a tenth of the step gives a tenth of the error (10); 5 allows for the
         // higher-order terms still visible at dt = 1e-3.
         let ratio = c[k] / f[k];

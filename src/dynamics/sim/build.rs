@@ -195,6 +195,7 @@ impl Simulation {
             limit_excursions: Vec::new(),
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
+            effort_torque: Vec::new(),
             friction: Friction::default(),
             actuated_free: Vec::new(),
             drive: vec![(0.0, 1.0); model.joints.len()],

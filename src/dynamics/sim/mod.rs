@@ -51,12 +51,15 @@
 //! The state at t_n that the reactions are computed from ([`crate::dynamics::wrench`]) is: rapier's link
 //! poses and joint coordinates at t_n; for a prescribed joint, the law's own (symbolic)
 //! velocity and acceleration at t_n, which its kinematic joint follows by construction; for an
-//! effort joint, rapier's generalized velocity `v_n` and its acceleration over the step,
-//! `(v_{n+1} − v_n)/dt`, which is what rapier's integrator did. The results for t_n are thus
+//! effort joint, rapier's generalized velocity `v_n` and the acceleration the dynamics give at
+//! that state (rapier's semi-implicit increment `(v_{n+1} − v_n)/dt` corrected by one solve
+//! with rapier's own mass matrix, `explicit.rs`), so that every wrench of the instant is that
+//! state's: a passive joint reports its damping torque `−D q̇_n` to rounding. The results for t_n are thus
 //! known once rapier has stepped to t_{n+1}: [`Simulation::advance`] steps once and returns the
 //! results of the instant it stepped from.
 
 mod build;
+mod explicit;
 mod friction;
 mod step;
 mod stops;
@@ -201,6 +204,8 @@ pub struct Simulation {
     stops: Stops,
     /// Per joint: the stop's generalized force over the step just taken (N·m or N).
     stop_force: Vec<f64>,
+    /// Each free joint's effort on its dof this step (after any gearbox), zero elsewhere.
+    effort_torque: Vec<f64>,
     /// The Coulomb friction of the free joints' actuators.
     friction: Friction,
     /// The free joints with an actuator, (joint, dof), in the order of `friction`'s rows.

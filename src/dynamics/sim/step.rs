@@ -121,6 +121,8 @@ impl Simulation {
         self.result.motors.resize(nj, None);
         self.result.friction.clear();
         self.result.friction.resize(nj, 0.0);
+        self.effort_torque.clear();
+        self.effort_torque.resize(nj, 0.0);
         for (j, d) in self.scenario.drives.iter().enumerate() {
             if let Drive::Effort { effort, .. } = d {
                 let mut tau = effort.value(t)?;
@@ -131,6 +133,7 @@ impl Simulation {
                     self.drive[j] = (tau, side);
                     tau = a.joint_torque(tau, side);
                 }
+                self.effort_torque[j] = tau;
                 let joint = &self.model.joints[j];
                 let pose = &self.curr.poses[joint.child];
                 let axis = pose.rotation * joint.axis;
@@ -239,7 +242,7 @@ impl Simulation {
                 mb.update_rigid_bodies(&mut self.bodies, true);
             }
         }
-        // Effort joints: rapier's own acceleration over the step, (v_{n+1} - v_n) / dt.
+        // Effort joints: rapier's own increment over the step, (v_{n+1} - v_n) / dt ...
         {
             let mb = self
                 .multibody_joints
@@ -254,6 +257,12 @@ impl Simulation {
                     self.qdd[j] = (v[k] - jump - self.qd[j]) / dt;
                 }
             }
+        }
+        // ... replaced by the accelerations of the state at t_n (`explicit.rs`).
+        if use_pipeline {
+            let torque = std::mem::take(&mut self.effort_torque);
+            self.explicit_accelerations(&torque);
+            self.effort_torque = torque;
         }
         // Results at t_n.
         let r = &mut self.result;
