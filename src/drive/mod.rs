@@ -1,6 +1,6 @@
 //! **Layer 2: the drives.** What a run asks of the model, as data: each joint's motion law or
 //! applied effort ([`motion`], [`table`], compiled by `compiled`), the loads, gravity, the
-//! step and the duration ([`scenario`]), the instants of the run ([`time`]), and each joint's
+//! step and the duration ([`scenario`]), the instants of the run (`time`), and each joint's
 //! gearbox and motor ([`actuator`]).
 //!
 //! A [`scenario::Scenario`] refers to a [`crate::model::Model`] by index and holds no state.
@@ -15,4 +15,4 @@ pub(crate) mod compiled;
 pub mod motion;
 pub mod scenario;
 pub mod table;
-pub mod time;
+pub(crate) mod time;

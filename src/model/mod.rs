@@ -13,6 +13,6 @@ pub mod inertia;
 pub mod meshes;
 mod robot;
 pub(crate) mod urdf_read;
-pub mod warnings;
+pub(crate) mod warnings;
 
 pub use robot::*;

@@ -1,6 +1,6 @@
 //! **Layer 5: the outputs.** What a run's results become: the MCAP log and its Foxglove layout
 //! ([`log`], [`layout`]), the printed and JSON report ([`report`]), the sizing report of the
-//! joints' motors, gearboxes and bearings ([`sizing`]), plots ([`plot`]), and the summary of a
+//! joints' motors, gearboxes and bearings ([`sizing`]), plots (`plot`), and the summary of a
 //! run file ([`inspect`]).
 //!
 //! May use: every layer below ([`crate::reference`], [`crate::dynamics`], [`crate::drive`],
@@ -9,6 +9,6 @@
 pub mod inspect;
 pub mod layout;
 pub mod log;
-pub mod plot;
+pub(crate) mod plot;
 pub mod report;
 pub mod sizing;
