@@ -11,6 +11,7 @@
 //! [`motion::TimeFunction`] or a [`scenario::Drive`].
 
 pub mod actuator;
+pub mod closure;
 pub(crate) mod compiled;
 pub mod motion;
 pub mod scenario;

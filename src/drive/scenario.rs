@@ -141,6 +141,8 @@ pub struct Scenario {
     /// actuator, the drive's effort is the motor's torque, and the actuator's reflected inertia
     /// and friction act in the dynamics.
     pub actuators: Vec<Option<crate::drive::actuator::Actuator>>,
+    /// Joints that close loops the URDF's tree cuts open ([`crate::drive::closure`]).
+    pub closures: Vec<crate::drive::closure::Closure>,
 }
 
 /// The most steps a run may take (about 200 MB of per-step results if all were kept).
@@ -176,6 +178,7 @@ impl Scenario {
             duration,
             limit_policy: LimitPolicy::Warn,
             actuators: vec![None; model.joints.len()],
+            closures: Vec::new(),
         }
     }
 

@@ -8,5 +8,6 @@
 //! Closed loops, contacts and geometry queries belong here: they change what rapier is asked
 //! to step and what each step measures.
 
+pub mod closure;
 pub mod sim;
 pub mod wrench;

@@ -8,6 +8,7 @@
 //! No file of this layer names rapier in code.
 
 pub mod analytic;
+mod closed;
 pub mod forward;
 mod of_run;
 pub mod rnea;

@@ -43,6 +43,9 @@ pub enum ReferenceKind {
     Rnea,
     /// Forward dynamics of the free joints (RK4), with Newton–Euler wrenches on that motion.
     ForwardDynamics,
+    /// A closed chain: the closures' wrenches and every joint's by Newton–Euler passes on the
+    /// run's loop motion, with no constraint Jacobian.
+    ClosedChain,
 }
 
 impl ReferenceKind {
@@ -52,6 +55,7 @@ impl ReferenceKind {
             ReferenceKind::ClosedForm => "closed form",
             ReferenceKind::Rnea => "reference (RNEA)",
             ReferenceKind::ForwardDynamics => "reference (forward dynamics)",
+            ReferenceKind::ClosedChain => "reference (closed-chain RNEA)",
         }
     }
 
@@ -63,6 +67,9 @@ impl ReferenceKind {
             ReferenceKind::ForwardDynamics => {
                 "forward dynamics of the free joints by RK4 (composite-rigid-body mass matrix, Newton-Euler bias, independent of rapier), with Newton-Euler wrenches on that motion"
             }
+            ReferenceKind::ClosedChain => {
+                "the closures' wrenches and every joint's by recursive Newton-Euler passes on the run's loop motion (unit closure wrenches give the loop's generalized forces; independent of rapier and of the simulation's constraint Jacobian)"
+            }
         }
     }
 }
@@ -71,6 +78,9 @@ impl ReferenceKind {
 pub struct Reference {
     seed: Option<SeedReference>,
     forward: Option<ForwardReference>,
+    closed: Option<super::closed::ClosedReference>,
+    /// The free joints' efforts (for the closed-chain reference's passive joints).
+    efforts: Vec<Option<TimeFunction>>,
     /// The reference motion of every joint at the last instant (with a forward reference).
     motion: Vec<JointState>,
     /// A stop impact happened in the reference since the previous instant.
@@ -92,14 +102,27 @@ impl Reference {
     /// cannot run, as [`Scenario::validate`] finds).
     pub fn for_run(model: &Model, scenario: &Scenario) -> Result<Reference> {
         let n = model.joints.len();
-        let seed = SeedReference::for_run(model, scenario);
-        let forward = match seed {
+        let closed = super::closed::ClosedReference::new(model, scenario);
+        let seed = match closed {
             Some(_) => None,
-            None => ForwardReference::new(model, scenario)?,
+            None => SeedReference::for_run(model, scenario),
+        };
+        let forward = match (&seed, &closed) {
+            (None, None) => ForwardReference::new(model, scenario)?,
+            _ => None,
         };
         Ok(Reference {
             seed,
             forward,
+            closed,
+            efforts: scenario
+                .drives
+                .iter()
+                .map(|d| match d {
+                    Drive::Effort { effort, .. } => Some(effort.clone()),
+                    _ => None,
+                })
+                .collect(),
             motion: vec![JointState::default(); n],
             impact: false,
             rnea: Rnea::new(model),
@@ -123,7 +146,9 @@ impl Reference {
 
     /// Which reference this is.
     pub fn kind(&self) -> ReferenceKind {
-        if self.seed.is_some() {
+        if self.closed.is_some() {
+            ReferenceKind::ClosedChain
+        } else if self.seed.is_some() {
             ReferenceKind::ClosedForm
         } else if self.forward.is_some() {
             ReferenceKind::ForwardDynamics
@@ -182,7 +207,25 @@ impl Reference {
         self.rnea
             .motion(model, &self.q, &self.qd, &self.qdd, gravity);
         self.resolve_loads(r.time)?;
-        self.rnea.forces(&self.applied, &mut self.out);
+        if let Some(closed) = &mut self.closed {
+            let mut effort = vec![0.0; model.joints.len()];
+            for (e, f) in effort.iter_mut().zip(&self.efforts) {
+                if let Some(f) = f {
+                    *e = f.value_independent(r.time)?;
+                }
+            }
+            closed.solve(
+                model,
+                &mut self.rnea,
+                (&self.q, &self.qd, &self.qdd),
+                gravity,
+                &self.applied,
+                &effort,
+                &mut self.out,
+            )?;
+        } else {
+            self.rnea.forces(&self.applied, &mut self.out);
+        }
         // On the run's own motion the stop's part of a free joint's axial component is the
         // run's (a stop's load is not a function of the motion): the reference's axial total,
         // split as the run splits it, so that the actuations compare like with like.
@@ -241,6 +284,14 @@ impl Reference {
     /// The reference wrenches of the last instant computed.
     pub fn wrenches(&self) -> &[JointWrench] {
         &self.out
+    }
+
+    /// The closures' wrenches at the last instant, for a closed-chain reference (one per
+    /// closure, in the scenario's order, the convention of `StepResult::closures`).
+    pub fn closures(&self) -> &[JointWrench] {
+        self.closed
+            .as_ref()
+            .map_or(&[], |c| &c.closure_wrenches[..])
     }
 
     /// The paper's M12 and F23 by Lagrange at the last instant, for the seed arm.

@@ -126,6 +126,8 @@ struct FileSpec {
     package_paths: Option<Vec<PathBuf>>,
     /// The actuator catalogue: a file's path, or a table of entries.
     actuators: Option<toml::Value>,
+    #[serde(default)]
+    closures: Vec<crate::drive::closure::ClosureSpec>,
 }
 
 /// A scenario file, read: the model, the scenario, and the run settings it carries.
@@ -542,6 +544,13 @@ impl ScenarioFile {
                 format!("{name}: [log] compression"),
                 format!("\"{c}\" is not one of \"zstd\", \"lz4\", \"none\""),
             ));
+        }
+        for (i, c) in spec.closures.iter().enumerate() {
+            let at = ctx(&format!("[[closures]] \"{}\"", c.name));
+            if spec.closures[..i].iter().any(|d| d.name == c.name) {
+                return Err(Error::scenario(at, "a second closure of the same name"));
+            }
+            s.closures.push(c.resolve(&model, &at)?);
         }
         Ok(ScenarioFile {
             model,

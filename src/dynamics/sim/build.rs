@@ -25,6 +25,29 @@ impl Simulation {
     /// position (the law at t = 0, or `q0`).
     pub fn new(model: Arc<Model>, scenario: Scenario) -> Result<Simulation> {
         scenario.validate(&model)?;
+        // The loops: assembled from the start pose, their passive joints then driven by the
+        // loop solve as kinematic joints (the stepped scenario holds them at the assembled
+        // position until the first step moves them).
+        let user_scenario = scenario.clone();
+        let mut scenario = scenario;
+        let loops = {
+            let mut q = vec![0.0; model.joints.len()];
+            for (j, d) in scenario.drives.iter().enumerate() {
+                match d {
+                    Drive::Fixed => {}
+                    Drive::Prescribed(law) => q[j] = law.value(0.0)?,
+                    Drive::Effort { q0, .. } => q[j] = *q0,
+                }
+            }
+            let loops = crate::dynamics::closure::Loops::new(&model, &scenario, &mut q)?;
+            if let Some(l) = &loops {
+                for &j in &l.dependent {
+                    scenario.drives[j] =
+                        Drive::Prescribed(crate::drive::motion::TimeFunction::constant(q[j]));
+                }
+            }
+            loops
+        };
         let mut bodies = RigidBodySet::new();
         let mut multibody_joints = MultibodyJointSet::new();
         let mut body = Vec::with_capacity(model.links.len());
@@ -196,6 +219,8 @@ impl Simulation {
             stops: Stops::default(),
             stop_force: vec![0.0; model.joints.len()],
             effort_torque: Vec::new(),
+            loops,
+            user_scenario,
             friction: Friction::default(),
             actuated_free: Vec::new(),
             drive: vec![(0.0, 1.0); model.joints.len()],
@@ -212,6 +237,9 @@ impl Simulation {
                 "joint \"{}\" is free, but its <limit> range is [{}, {}], so its stops hold it still (a <limit> without lower and upper means [0, 0] before URDF 1.2)",
                 sim.model.joints[st.joint].name, st.lower, st.upper
             ));
+        }
+        if let Some(w) = sim.loops.as_ref().and_then(|l| l.warning()) {
+            sim.notes.push(w);
         }
         // The URDF's friction acts through an actuator only: say so where a free joint has some.
         let unused: Vec<&str> = sim

@@ -61,6 +61,7 @@
 mod build;
 mod explicit;
 mod friction;
+mod loops;
 mod step;
 mod stops;
 
@@ -143,6 +144,14 @@ pub struct StepResult {
     /// part of the wrench's `actuation`, which is what the drive train passes to the child);
     /// zero elsewhere.
     pub friction: Vec<f64>,
+    /// Per closure of the scenario, in its order: the wrench the parent link exerts on the
+    /// child link through the closure, about the origin of the closure frame on the child, in
+    /// that frame's axes (and in world axes), as [`JointWrench`] states for joints; empty
+    /// without closures.
+    pub closures: Vec<JointWrench>,
+    /// The largest residual of the closures' position equations at this instant (m or rad;
+    /// zero without closures).
+    pub closure_residual: f64,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -204,6 +213,11 @@ pub struct Simulation {
     stops: Stops,
     /// Per joint: the stop's generalized force over the step just taken (N·m or N).
     stop_force: Vec<f64>,
+    /// The loops the scenario's closures make, where it has any.
+    loops: Option<crate::dynamics::closure::Loops>,
+    /// The scenario as the caller gave it (`scenario` is the one the simulation steps, in
+    /// which the loops' passive joints are driven, kinematically, by the loop solve).
+    user_scenario: Scenario,
     /// Each free joint's effort on its dof this step (after any gearbox), zero elsewhere.
     effort_torque: Vec<f64>,
     /// The Coulomb friction of the free joints' actuators.
@@ -226,9 +240,15 @@ impl Simulation {
         &self.model
     }
 
-    /// The scenario.
+    /// The scenario, as given to [`Simulation::new`].
     pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        &self.user_scenario
+    }
+
+    /// What the closures leave the mechanism (ranks, redundancy, indeterminate components);
+    /// `None` without closures.
+    pub fn mobility(&self) -> Option<&crate::dynamics::closure::Mobility> {
+        self.loops.as_ref().map(|l| &l.mobility)
     }
 
     /// Turns the wrench extraction on or off (on by default). With it off, `advance` still

@@ -43,6 +43,7 @@ impl Simulation {
         self.laws.clear();
         self.laws.resize(nj, None);
         let use_pipeline = !self.kinematic_only || self.force_pipeline;
+        self.solve_loops(t, t_next)?;
         if use_pipeline {
             for b in &self.body {
                 if let Some(rb) = self.bodies.get_mut(*b) {
@@ -61,15 +62,22 @@ impl Simulation {
                 match (d, self.dof[j]) {
                     (Drive::Prescribed(law), Some(k)) => {
                         // The law's own derivatives at t_n, and the velocity that lands rapier's
-                        // integrator exactly on the law at t_{n+1}.
-                        let (q, qd, qdd) = law.eval3(t)?;
+                        // integrator exactly on the law at t_{n+1} (a loop's passive joint: the
+                        // loop solve's, `solve_loops`).
+                        let dependent = self.loops.as_ref().filter(|l| l.is_dependent[j]);
+                        let (q, qd, qdd) = match dependent {
+                            Some(l) => (l.q[j], l.qd[j], l.qdd[j]),
+                            None => law.eval3(t)?,
+                        };
                         self.qd[j] = qd;
                         self.qdd[j] = qdd;
                         self.laws[j] = Some([q, qd, qdd]);
                         // The last instant's step goes past the run: the law is not asked
                         // beyond its end (it may not be defined there); rapier is carried on
                         // along the law's Taylor polynomial, which no reported number uses.
-                        let q_next = if n < self.last {
+                        let q_next = if let Some(l) = dependent {
+                            l.q_next[j]
+                        } else if n < self.last {
                             law.value(t_next)?
                         } else {
                             q + qd * dt + 0.5 * qdd * dt * dt
@@ -268,6 +276,8 @@ impl Simulation {
         let r = &mut self.result;
         r.step = n;
         r.time = t;
+        r.closure_residual = self.loops.as_ref().map_or(0.0, |l| l.residual_now);
+        r.closures.clear();
         r.joints.clear();
         for j in 0..nj {
             r.joints.push(JointState {
@@ -295,6 +305,27 @@ impl Simulation {
                 &self.applied,
                 &mut self.result.wrenches,
             );
+            // The closures' wrenches, and the tree's pass again under them.
+            if let Some(loops) = &self.loops {
+                let mut loads = self.applied.clone();
+                loops.solve_loads(
+                    &self.model,
+                    &self.curr.poses,
+                    &self.result.wrenches,
+                    &self.qd,
+                    t,
+                    &mut loads,
+                    &mut self.result.closures,
+                )?;
+                wrench::reactions(
+                    &self.model,
+                    &self.curr.poses,
+                    &self.motions,
+                    &self.scenario.gravity,
+                    &loads,
+                    &mut self.result.wrenches,
+                );
+            }
             // The stop's part of the axial component is its own, not the motor's.
             for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {
                 w.actuation -= s;

@@ -1,0 +1,188 @@
+//! The closures' wrenches λ and what they do to the tree's joints.
+//!
+//! With the motion known, the tree's Newton–Euler pass without the closures gives each
+//! dependent joint's axial load Q_d. The closure wrenches (parent link on child link at P,
+//! one component per constraint row) add `−(G_dᵀ λ)` to it, and what remains must be what acts
+//! on the joint besides its links' inertia: its applied effort less its damping, τ_d. So
+//! `G_dᵀ λ = Q_d − τ_d`, solved with the SVD of G_d the rates were solved with: uniquely where
+//! the constraints are independent, otherwise the minimum-norm λ. The final pass applies λ to
+//! both links of each closure, and every joint's wrench, the drivers' actuations included, is
+//! the tree's answer under them.
+
+use super::Loops;
+use super::kinematics::{Frames, Row};
+use super::{Indeterminate, names};
+use crate::dynamics::wrench::{AppliedLoad, JointWrench, LinkMotion};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+
+const COMPONENTS: [&str; 6] = [
+    "force x", "force y", "force z", "torque x", "torque y", "torque z",
+];
+
+impl Loops {
+    /// The loads λ puts on the two links of every closure (world axes, at P), appended to
+    /// `out`, and each closure's wrench in `wrenches`.
+    fn apply(
+        &self,
+        poses: &[Isometry3<f64>],
+        lambda: &DVector<f64>,
+        out: &mut Vec<AppliedLoad>,
+        wrenches: &mut Vec<JointWrench>,
+    ) {
+        wrenches.clear();
+        let mut k = 0;
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+            for &row in rows {
+                let d = f.direction(c, row);
+                match row {
+                    Row::Force(_) => force += d * lambda[k],
+                    _ => torque += d * lambda[k],
+                }
+                k += 1;
+            }
+            let p = f.p();
+            out.push(AppliedLoad {
+                link: c.child,
+                point: p,
+                force,
+                torque,
+            });
+            out.push(AppliedLoad {
+                link: c.parent,
+                point: p,
+                force: -force,
+                torque: -torque,
+            });
+            let rt = f.b.rotation.inverse();
+            wrenches.push(JointWrench {
+                force: rt * force,
+                torque: rt * torque,
+                force_world: force,
+                torque_world: torque,
+                actuation: 0.0,
+                limit: 0.0,
+            });
+        }
+    }
+
+    /// The closure wrenches of the instant whose rates were last solved ([`Loops::rates`]):
+    /// `tree` holds the tree's wrenches without them (from `wrench::reactions`), `qd` the
+    /// joints' velocities. The closures' loads are appended to `loads` and their wrenches
+    /// written to `closures`; the caller runs the tree's pass again with the loads.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_loads(
+        &self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        tree: &[JointWrench],
+        qd: &[f64],
+        t: f64,
+        loads: &mut Vec<AppliedLoad>,
+        closures: &mut Vec<JointWrench>,
+    ) -> Result<()> {
+        let svd = self
+            .svd
+            .as_ref()
+            .expect("the rates are solved before the loads");
+        let mut b = DVector::zeros(self.dependent.len());
+        for (i, &j) in self.dependent.iter().enumerate() {
+            let acting = self.effort(j, t)? - model.joints[j].damping * qd[j];
+            b[i] = tree[j].actuation - acting;
+        }
+        // G_d = U Σ Vᵀ, so G_dᵀ λ = V Σ Uᵀ λ = b has the minimum-norm solution U Σ⁻¹ Vᵀ b.
+        let (Some(u), Some(v_t)) = (&svd.u, &svd.v_t) else {
+            return Err(Error::scenario(
+                "closures",
+                "the loop Jacobian's SVD has no factors",
+            ));
+        };
+        let mut y = v_t * &b;
+        for (i, s) in svd.singular_values.iter().enumerate() {
+            y[i] /= s;
+        }
+        let lambda = u * y;
+        if lambda.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Diverged {
+                step: 0,
+                time: t,
+                message: format!(
+                    "the closure wrenches became non-finite (loop joints {})",
+                    names(model, &self.dependent)
+                ),
+            });
+        }
+        self.apply(poses, &lambda, loads, closures);
+        Ok(())
+    }
+
+    /// The reaction components that the redundant constraints leave indeterminate: those that
+    /// any λ in the null space of G_dᵀ changes (the tree's pass with such a λ alone, no motion,
+    /// no gravity, and the closures' own components).
+    pub(super) fn indeterminate(
+        &self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        gd: &DMatrix<f64>,
+    ) -> Vec<Indeterminate> {
+        let gram = gd * gd.transpose();
+        let eig = gram.symmetric_eigen();
+        let top = eig.eigenvalues.amax().max(1e-300);
+        let mut seen = vec![[false; 6]; model.joints.len() + self.closures.len()];
+        let motions = vec![LinkMotion::default(); model.links.len()];
+        for (i, &ev) in eig.eigenvalues.iter().enumerate() {
+            if ev > 1e-12 * top {
+                continue;
+            }
+            let v = eig.eigenvectors.column(i).into_owned();
+            let (mut loads, mut own) = (Vec::new(), Vec::new());
+            self.apply(poses, &v, &mut loads, &mut own);
+            let mut tree = Vec::new();
+            crate::dynamics::wrench::reactions(
+                model,
+                poses,
+                &motions,
+                &Vector3::zeros(),
+                &loads,
+                &mut tree,
+            );
+            let parts = |w: &JointWrench| {
+                [
+                    w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+                ]
+            };
+            let all: Vec<[f64; 6]> = tree.iter().chain(&own).map(parts).collect();
+            let scale = all
+                .iter()
+                .flat_map(|a| a.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+            for (e, a) in all.iter().enumerate() {
+                for (k, x) in a.iter().enumerate() {
+                    if x.abs() > 1e-8 * scale {
+                        seen[e][k] = true;
+                    }
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for (e, s) in seen.iter().enumerate() {
+            let element = if e < model.joints.len() {
+                model.joints[e].name.clone()
+            } else {
+                self.closures[e - model.joints.len()].name.clone()
+            };
+            for (k, &hit) in s.iter().enumerate() {
+                if hit {
+                    out.push(Indeterminate {
+                        element: element.clone(),
+                        component: COMPONENTS[k],
+                    });
+                }
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,444 @@
+//! Closed kinematic chains: the loops a scenario's [`Closure`]s make on the URDF's tree.
+//!
+//! Cut each loop at its closure and the robot is a tree with coordinates q; the closure becomes
+//! m constraint equations φ(q) = 0 ([`kinematics`]). The tree joints on a loop are the loop's
+//! **drivers** (prescribed) and its **dependent** joints (declared passive): the drivers' laws
+//! and the closures fix the dependent joints' motion.
+//!
+//! * **Positions.** Newton on φ = 0 in the dependent coordinates, from the previous step's
+//!   solution (its Taylor step to the new instant), to |φ| ≤ 1e-12 (m or rad); at t = 0 from
+//!   the start pose (the URDF's zero pose and the passive joints' `q0`), which chooses the
+//!   assembly branch (elbow up or down): the branch Newton reaches from there.
+//! * **Velocities and accelerations** exactly: G_d q̇_d = −G_p q̇_p and G_d q̈_d = −γ, with G the
+//!   velocity rows and γ the rest of their time derivative (`kinematics`), by a
+//!   least-squares solve that is exact where the rows are consistent.
+//! * **Loads** ([`loads`]): with the motion known, the tree's Newton–Euler pass gives each
+//!   dependent joint's axial load Q_d without the closures; the closures' wrenches λ must
+//!   make it what acts on those joints (their damping), `G_dᵀ λ = Q_d − τ_d`, and a second
+//!   pass with λ on both links of each closure gives every joint's wrench. The drivers'
+//!   actuations follow from that pass.
+//!
+//! **Mobility** ([`Mobility`]) is read from the ranks of G and G_d at the assembled start pose.
+//! Where G has fewer independent rows than constraints (a planar four-bar of four revolutes in
+//! 3-D has 3 too many), the loads along the redundant directions are statically indeterminate:
+//! λ is the minimum-norm solution (components in N and N·m alike), the components that depend
+//! on that choice are named, and only the rest is physics.
+
+pub(super) mod kinematics;
+pub(super) mod loads;
+
+use crate::drive::closure::Closure;
+use crate::drive::motion::TimeFunction;
+use crate::drive::scenario::{Drive, Scenario};
+use crate::error::{Error, Result};
+use crate::model::{JointKind, Model};
+use kinematics::{Frames, Row};
+use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+
+/// The position tolerance of the loop equations (m for forces' rows, rad for moments').
+pub const POSITION_TOLERANCE: f64 = 1e-12;
+/// Newton iterations allowed per instant.
+const MAX_NEWTON: usize = 50;
+/// A singular value of G below this fraction of the largest counts as zero (rank).
+const RANK_TOLERANCE: f64 = 1e-9;
+
+/// One reaction component whose value rigid-body mechanics cannot fix (an over-constrained
+/// loop): the run's value is one choice (the minimum-norm λ).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Indeterminate {
+    /// The joint or closure it belongs to.
+    pub element: String,
+    /// `"force x"` … `"torque z"`, in that element's frame axes.
+    pub component: &'static str,
+}
+
+/// What the closures leave the mechanism: its constraint count, rank and redundancy.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Mobility {
+    /// Constraint equations of all closures.
+    pub constraints: usize,
+    /// Independent ones (the rank of G at the start pose).
+    pub rank: usize,
+    /// Redundant ones: constraints − rank.
+    pub redundant: usize,
+    /// The mechanism's degrees of freedom on its loops: loop joints − rank (equal to the
+    /// drivers' number, or the run is refused).
+    pub dof: usize,
+    /// The prescribed joints on the loops.
+    pub drivers: Vec<String>,
+    /// The passive joints the loops fix.
+    pub dependent: Vec<String>,
+    /// The statically indeterminate reaction components.
+    pub indeterminate: Vec<Indeterminate>,
+}
+
+/// The loops of a run: the closures, which joints drive and follow, and the per-instant solve.
+pub(crate) struct Loops {
+    pub(crate) closures: Vec<Closure>,
+    rows: Vec<Vec<Row>>,
+    m: usize,
+    on_path: Vec<Vec<bool>>,
+    pub(crate) drivers: Vec<usize>,
+    pub(crate) dependent: Vec<usize>,
+    pub(crate) is_dependent: Vec<bool>,
+    /// The dependent joints' applied efforts (a passive joint's is zero).
+    efforts: Vec<Option<TimeFunction>>,
+    pub(crate) mobility: Mobility,
+    /// The dependent joints' state at the current instant (indexed by joint).
+    pub(crate) q: Vec<f64>,
+    pub(crate) qd: Vec<f64>,
+    pub(crate) qdd: Vec<f64>,
+    /// The dependent joints' positions at the next instant.
+    pub(crate) q_next: Vec<f64>,
+    /// The largest |φ| after the last position solve (for the next instant).
+    pub(crate) residual: f64,
+    /// The largest |φ| at the current instant.
+    pub(crate) residual_now: f64,
+    /// G_d at the current instant, and its thin SVD.
+    svd: Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+}
+
+fn names(model: &Model, js: &[usize]) -> String {
+    js.iter()
+        .map(|&j| format!("\"{}\"", model.joints[j].name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl Loops {
+    /// The loops of `scenario`'s closures on `model`, assembled from the start positions `q`
+    /// (one per joint; the dependent joints' entries are the start guesses and become the
+    /// assembled positions). `None` without closures.
+    pub(crate) fn new(model: &Model, scenario: &Scenario, q: &mut [f64]) -> Result<Option<Loops>> {
+        if scenario.closures.is_empty() {
+            return Ok(None);
+        }
+        let nj = model.joints.len();
+        let on_path = kinematics::ancestry(model);
+        let mut on_loop = vec![false; nj];
+        for c in &scenario.closures {
+            for (j, joint) in model.joints.iter().enumerate() {
+                if joint.kind != JointKind::Fixed && on_path[c.child][j] != on_path[c.parent][j] {
+                    on_loop[j] = true;
+                }
+            }
+        }
+        let (mut drivers, mut dependent) = (Vec::new(), Vec::new());
+        let mut efforts = vec![None; nj];
+        for j in (0..nj).filter(|&j| on_loop[j]) {
+            let joint = &model.joints[j];
+            let at = format!("closures: loop joint \"{}\"", joint.name);
+            if joint.mimic.is_some() {
+                return Err(Error::scenario(
+                    at,
+                    "is a <mimic> follower; closures through mimic joints are not supported yet (switch the mimic off by driving the joint, or cut the loop elsewhere)",
+                ));
+            }
+            if scenario.actuators[j].is_some() {
+                return Err(Error::scenario(
+                    at,
+                    "has an actuator; on a loop, only the drivers' motors are sized (give the actuator to a prescribed joint)",
+                ));
+            }
+            match &scenario.drives[j] {
+                Drive::Prescribed(_) => drivers.push(j),
+                Drive::Effort { effort, .. } => {
+                    dependent.push(j);
+                    efforts[j] = Some(effort.clone());
+                }
+                Drive::Fixed => {}
+            }
+        }
+        let rows: Vec<Vec<Row>> = scenario.closures.iter().map(kinematics::rows).collect();
+        let m = rows.iter().map(Vec::len).sum();
+        let mut is_dependent = vec![false; nj];
+        for &j in &dependent {
+            is_dependent[j] = true;
+        }
+        let mut loops = Loops {
+            closures: scenario.closures.clone(),
+            rows,
+            m,
+            on_path,
+            drivers,
+            dependent,
+            is_dependent,
+            efforts,
+            mobility: Mobility::default(),
+            q: vec![0.0; nj],
+            qd: vec![0.0; nj],
+            qdd: vec![0.0; nj],
+            q_next: vec![0.0; nj],
+            residual: 0.0,
+            residual_now: 0.0,
+            svd: None,
+        };
+        let (res, iters) = loops.solve_positions(model, q);
+        if res.is_nan() || res > POSITION_TOLERANCE {
+            return Err(Error::scenario(
+                format!(
+                    "closures {}",
+                    loops
+                        .closures
+                        .iter()
+                        .map(|c| format!("\"{}\"", c.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                format!(
+                    "the loop cannot assemble at t = 0: the closure equations keep a residual of {res:.3e} (m or rad) after {iters} Newton steps from the start pose (the drivers at t = 0, the passive joints at q0); check the closure frames and the links' lengths"
+                ),
+            ));
+        }
+        loops.residual = res;
+        loops.analyse(model, q)?;
+        for &j in &loops.dependent {
+            loops.q[j] = q[j];
+        }
+        Ok(Some(loops))
+    }
+
+    /// Every row's residual φ at `poses`.
+    fn residuals(&self, poses: &[Isometry3<f64>], out: &mut DVector<f64>) {
+        let mut k = 0;
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            for &row in rows {
+                out[k] = f.residual(c, row);
+                k += 1;
+            }
+        }
+    }
+
+    /// The velocity rows' columns for `joints` at `poses` (m × joints.len()).
+    fn jacobian(&self, model: &Model, poses: &[Isometry3<f64>], joints: &[usize]) -> DMatrix<f64> {
+        let mut g = DMatrix::zeros(self.m, joints.len());
+        let mut k = 0;
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            let p = f.p();
+            for (col, &j) in joints.iter().enumerate() {
+                let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
+                for (i, &row) in rows.iter().enumerate() {
+                    let d = f.direction(c, row);
+                    g[(k + i, col)] = match row {
+                        Row::Force(_) => d.dot(&v),
+                        _ => d.dot(&w),
+                    };
+                }
+            }
+            k += rows.len();
+        }
+        g
+    }
+
+    /// Newton on φ = 0 in the dependent coordinates of `q`; the largest |φ| reached and the
+    /// iterations taken.
+    fn solve_positions(&self, model: &Model, q: &mut [f64]) -> (f64, usize) {
+        let mut phi = DVector::zeros(self.m);
+        let mut best = f64::INFINITY;
+        for it in 0..=MAX_NEWTON {
+            let poses = model.forward_kinematics(q);
+            self.residuals(&poses, &mut phi);
+            let res = phi.amax();
+            if !res.is_finite() {
+                return (f64::INFINITY, it);
+            }
+            best = res;
+            if res <= POSITION_TOLERANCE || it == MAX_NEWTON {
+                return (res, it);
+            }
+            let g = self.jacobian(model, &poses, &self.dependent);
+            let Ok(step) = g.svd(true, true).solve(&phi, 1e-14) else {
+                return (res, it);
+            };
+            for (i, &j) in self.dependent.iter().enumerate() {
+                q[j] -= step[i];
+            }
+        }
+        (best, MAX_NEWTON)
+    }
+
+    /// The ranks at the assembled start pose: the mobility, refusals, the redundancy.
+    fn analyse(&mut self, model: &Model, q: &[f64]) -> Result<()> {
+        let poses = model.forward_kinematics(q);
+        let all: Vec<usize> = self
+            .drivers
+            .iter()
+            .chain(&self.dependent)
+            .copied()
+            .collect();
+        let rank = |g: &DMatrix<f64>| {
+            if g.ncols() == 0 || g.nrows() == 0 {
+                return 0;
+            }
+            let s = g.clone().svd(false, false).singular_values;
+            let top = s.max();
+            s.iter()
+                .filter(|&&x| x > RANK_TOLERANCE * top.max(1e-300))
+                .count()
+        };
+        let g = self.jacobian(model, &poses, &all);
+        let gd = self.jacobian(model, &poses, &self.dependent);
+        let (r, rd) = (rank(&g), rank(&gd));
+        let nd = self.dependent.len();
+        if rd < nd {
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "the loops leave {} degree(s) of freedom to the passive joints {} (loop joints {}, independent constraints {r}, drivers {}): closed chains that move freely are not supported yet; prescribe {} more of the loop's joints",
+                    nd - rd,
+                    names(model, &self.dependent),
+                    all.len(),
+                    self.drivers.len(),
+                    nd - rd
+                ),
+            ));
+        }
+        if r > rd {
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "the prescribed joints {} over-determine the loops: the closures leave the mechanism {} degree(s) of freedom, and {} are prescribed; make {} of them passive",
+                    names(model, &self.drivers),
+                    all.len() - r,
+                    self.drivers.len(),
+                    r - rd
+                ),
+            ));
+        }
+        self.mobility = Mobility {
+            constraints: self.m,
+            rank: r,
+            redundant: self.m - r,
+            dof: all.len() - r,
+            drivers: self
+                .drivers
+                .iter()
+                .map(|&j| model.joints[j].name.clone())
+                .collect(),
+            dependent: self
+                .dependent
+                .iter()
+                .map(|&j| model.joints[j].name.clone())
+                .collect(),
+            indeterminate: Vec::new(),
+        };
+        if self.m > r {
+            self.mobility.indeterminate = self.indeterminate(model, &poses, &gd);
+        }
+        Ok(())
+    }
+
+    /// The warning an over-constrained run carries, if it is one.
+    pub(crate) fn warning(&self) -> Option<String> {
+        let m = &self.mobility;
+        (m.redundant > 0).then(|| {
+            let list = m
+                .indeterminate
+                .iter()
+                .map(|i| format!("{} {}", i.element, i.component))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!(
+                "the loops are over-constrained: {} of their {} constraint equations are redundant, so these reaction components are statically indeterminate and the run gives one choice of them (the minimum-norm closure wrenches), not physics: {list}. The drivers' efforts and the other components are determinate. A determinate model frees the redundant directions (for a 3-D four-bar: a spherical joint at one end of the coupler and a universal at the other)",
+                m.redundant, m.constraints
+            )
+        })
+    }
+
+    /// The dependent joints' velocities and accelerations at the instant of `poses`, from
+    /// every other joint's `qd`, `qdd` (written into `qd`, `qdd`); an error at a singular pose.
+    pub(crate) fn rates(
+        &mut self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        qd: &mut [f64],
+        qdd: &mut [f64],
+        t: f64,
+    ) -> Result<()> {
+        let gd = self.jacobian(model, poses, &self.dependent);
+        let svd = gd.svd(true, true);
+        let s = &svd.singular_values;
+        let (top, low) = (s.max(), s.min());
+        if low.is_nan() || low <= 1e-8 * top {
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "the mechanism reaches a singular pose at t = {t} s (a dead centre or toggle: the drivers lose control of the passive joints {}; smallest/largest singular value of the loop Jacobian {:.3e})",
+                    names(model, &self.dependent),
+                    low / top
+                ),
+            ));
+        }
+        let gp = self.jacobian(model, poses, &self.drivers);
+        let others: Vec<usize> = self.drivers.clone();
+        let vp = DVector::from_iterator(others.len(), others.iter().map(|&j| qd[j]));
+        let rhs = -(&gp * vp);
+        let vd = svd
+            .solve(&rhs, 0.0)
+            .map_err(|e| Error::scenario("closures", e))?;
+        for (i, &j) in self.dependent.iter().enumerate() {
+            qd[j] = vd[i];
+            qdd[j] = 0.0;
+        }
+        // γ: the rows' time derivative with the dependent accelerations at zero.
+        let mut motions = Vec::new();
+        crate::dynamics::wrench::link_motions(model, poses, qd, qdd, &mut motions);
+        let mut gamma = Vec::with_capacity(self.m);
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            let p = f.p();
+            let (mut w_rel, mut v_rel) = (Vector3::zeros(), Vector3::zeros());
+            for (j, joint) in model.joints.iter().enumerate() {
+                if joint.kind != JointKind::Fixed {
+                    let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
+                    w_rel += w * qd[j];
+                    v_rel += v * qd[j];
+                }
+            }
+            kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
+        }
+        let rhs = -DVector::from_vec(gamma);
+        let ad = svd
+            .solve(&rhs, 0.0)
+            .map_err(|e| Error::scenario("closures", e))?;
+        for (i, &j) in self.dependent.iter().enumerate() {
+            qdd[j] = ad[i];
+        }
+        for &j in &self.dependent {
+            self.qd[j] = qd[j];
+            self.qdd[j] = qdd[j];
+        }
+        self.svd = Some(svd);
+        Ok(())
+    }
+
+    /// The dependent joints' positions at the next instant, solved from `q` (every joint's
+    /// position there, the dependent ones' Taylor guesses), into `q_next`; an error naming the
+    /// instant where Newton does not converge.
+    pub(crate) fn advance_positions(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
+        let (res, iters) = self.solve_positions(model, q);
+        if res.is_nan() || res > POSITION_TOLERANCE {
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, or a step too long for the motion)"
+                ),
+            ));
+        }
+        self.residual = res;
+        for &j in &self.dependent {
+            self.q_next[j] = q[j];
+        }
+        Ok(())
+    }
+
+    /// The effort applied on a dependent joint's axis at `t` (its damping excluded).
+    pub(crate) fn effort(&self, j: usize, t: f64) -> Result<f64> {
+        match &self.efforts[j] {
+            Some(e) => e.value(t),
+            None => Ok(0.0),
+        }
+    }
+}
