@@ -277,6 +277,10 @@ pub fn simulate_with(
     let gravity = scenario.gravity;
     let actuators = scenario.actuators.clone();
     let mut sim = Simulation::new(model.clone(), scenario)?;
+    let sim_closures = sim.scenario().closures.clone();
+    let mut closure_tracker = sim.mobility().map(|m| {
+        crate::output::report::closures::ClosureTracker::new(&model, &sim_closures, m.clone())
+    });
     let mut log = match &options.log {
         Some(lo) => {
             let hz = lo
@@ -368,6 +372,14 @@ pub fn simulate_with(
         } else {
             (None, None)
         };
+        if let Some(ct) = closure_tracker.as_mut() {
+            ct.record(
+                r.time,
+                r.closure_residual,
+                &r.closures,
+                use_reference.then(|| reference.closures()),
+            );
+        }
         if let Some(o) = options.observe {
             o(r, refw, reference.motion().filter(|_| use_reference));
         }
@@ -416,10 +428,16 @@ pub fn simulate_with(
                 f23: Comparison::new(r.wrenches[b].actuation, f23),
             });
             let joints = joint_reports(&model, r, refw, lagrange);
+            let closures = crate::output::report::closures::at_time(
+                &sim_closures,
+                &r.closures,
+                refw.map(|_| reference.closures()),
+            );
             times.push(TimeReport {
                 t: r.time,
                 joints,
                 seed,
+                closures,
             });
         }
         Ok(())
@@ -482,6 +500,7 @@ pub fn simulate_with(
             warnings: sim.warnings(),
             load_warnings: model.warnings.clone(),
             sizing,
+            closures: closure_tracker.map(|c| c.finish()),
         },
         summary,
     ))

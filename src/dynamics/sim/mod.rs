@@ -240,7 +240,9 @@ impl Simulation {
         &self.model
     }
 
-    /// The scenario, as given to [`Simulation::new`].
+    /// The scenario, as given to [`Simulation::new`] (the stepped one drives the loops' passive
+    /// joints kinematically).
+    #[allow(clippy::misnamed_getters)]
     pub fn scenario(&self) -> &Scenario {
         &self.user_scenario
     }

@@ -15,6 +15,7 @@ use std::fmt::Write as _;
 
 pub use crate::dynamics::wrench::CONVENTION;
 
+pub mod closures;
 mod json;
 
 /// How the sign of M12 relates to the paper's printed value.
@@ -126,6 +127,9 @@ pub struct TimeReport {
     /// The paper's M12 and F23, simulated vs Lagrange, for the seed robot.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<SeedComparison>,
+    /// Every closure at this time, in the scenario's order (empty without closures).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub closures: Vec<closures::ClosureAtTime>,
 }
 
 /// The largest deviation from the analytic solution over the whole run, for one joint.
@@ -236,6 +240,9 @@ pub struct RunReport {
     /// Per joint: peaks, RMS, power, energy, bearing loads and the verdict against the URDF's
     /// ratings (see [`crate::output::sizing`]).
     pub sizing: Sizing,
+    /// The closures over the run, for a run with closures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closures: Option<closures::ClosuresReport>,
 }
 
 pub(crate) fn joint_reports(
@@ -434,6 +441,46 @@ impl RunReport {
             for r in &rows {
                 write_row(&mut s, r, &w, &right);
             }
+            if !tr.closures.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "  closure wrenches, parent link on child link, about the closure origin:"
+                );
+                let mut rows: Vec<[String; 9]> = Vec::new();
+                let mut push = |name: &str, axes: &str, f: &[f64; 3], t: &[f64; 3]| {
+                    let [fx, fy, fz] = v3(f);
+                    let [tx, ty, tz] = v3(t);
+                    rows.push([
+                        name.to_string(),
+                        axes.to_string(),
+                        fx,
+                        fy,
+                        fz,
+                        String::new(),
+                        tx,
+                        ty,
+                        tz,
+                    ]);
+                };
+                for c in &tr.closures {
+                    push(&c.name, "closure", &c.force, &c.torque);
+                    push("", "world", &c.force_world, &c.torque_world);
+                    if let Some([f, t]) = &c.reference {
+                        push("", "ref", f, t);
+                    }
+                }
+                let w = widths(
+                    &["closure", "axes", "", "", "", "", "", "", ""],
+                    &[10, 7, 12, 12, 12, 1, 12, 12, 12],
+                    &rows,
+                );
+                for r in &rows {
+                    write_row(&mut s, r, &w, &right);
+                }
+            }
+        }
+        if let Some(c) = &self.closures {
+            c.write_table(&mut s);
         }
         if let Some(errs) = &self.max_error {
             let _ = writeln!(
