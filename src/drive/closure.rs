@@ -76,6 +76,27 @@ pub struct Closure {
     pub axis2: Vector3<f64>,
 }
 
+/// Per joint of `model`: whether it lies on a loop of `closures` (it moves one of a closure's
+/// two links and not the other, and is not fixed).
+pub fn on_loops(model: &Model, closures: &[Closure]) -> Vec<bool> {
+    // moves[l][j]: joint j is between the root and link l (joints[l - 1] is link l's parent).
+    let nj = model.joints.len();
+    let mut moves = vec![vec![false; nj]; model.links.len()];
+    for (j, joint) in model.joints.iter().enumerate() {
+        let mut row = moves[joint.parent].clone();
+        row[j] = true;
+        moves[joint.child] = row;
+    }
+    (0..nj)
+        .map(|j| {
+            model.joints[j].kind != crate::model::JointKind::Fixed
+                && closures
+                    .iter()
+                    .any(|c| moves[c.parent][j] != moves[c.child][j])
+        })
+        .collect()
+}
+
 /// A `[[closures]]` entry as written in a scenario file.
 #[derive(Deserialize, Debug, Clone)]
 #[serde(deny_unknown_fields)]

@@ -420,6 +420,28 @@ pub fn layout(spec: &LayoutSpec) -> Value {
         config.insert(id.clone(), plot(&title, paths));
         reaction_ids.push(id);
     }
+    // Each closure's force (the pin load a closure's bearing carries), against the reference.
+    for (i, c) in spec.scenario.closures.iter().enumerate() {
+        let id = format!("Plot!closure_{i}");
+        let topic = topic_in_path(&format!("/wrench/{}", c.name));
+        let mut paths = Vec::new();
+        for axis in ["x", "y", "z"] {
+            paths.push(series(format!("{topic}.force.{axis}"), &format!("F{axis}")));
+            if spec.analytic {
+                let r = topic_in_path(&format!("/analytic/{}", c.name));
+                paths.push(reference_series(
+                    format!("{r}.force.{axis}"),
+                    &format!("F{axis} ref"),
+                ));
+            }
+        }
+        let title = format!(
+            "closure {} on {}: F (N), closure axes",
+            c.name, model.links[c.child].name
+        );
+        config.insert(id.clone(), plot(&title, paths));
+        reaction_ids.push(id);
+    }
     // The motor torque of the first joint with an actuator.
     if let Some(j) = spec.scenario.actuators.iter().position(|a| a.is_some())
         && let Some(joint) = model.joints.get(j)

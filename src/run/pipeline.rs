@@ -385,9 +385,13 @@ pub fn simulate_with(
         }
         if let Some(l) = log.as_mut() {
             let motion = reference.motion().filter(|_| use_reference);
+            // The closures' reference wrenches follow the joints'.
+            let with_closures: Option<Vec<JointWrench>> = refw
+                .filter(|_| !r.closures.is_empty())
+                .map(|w| w.iter().chain(reference.closures()).copied().collect());
             l.log(
                 r,
-                refw,
+                with_closures.as_deref().or(refw),
                 motion,
                 lagrange.map(|(_, _, m, f)| (m, f)),
                 r.step == n,

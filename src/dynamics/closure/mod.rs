@@ -115,14 +115,7 @@ impl Loops {
         }
         let nj = model.joints.len();
         let on_path = kinematics::ancestry(model);
-        let mut on_loop = vec![false; nj];
-        for c in &scenario.closures {
-            for (j, joint) in model.joints.iter().enumerate() {
-                if joint.kind != JointKind::Fixed && on_path[c.child][j] != on_path[c.parent][j] {
-                    on_loop[j] = true;
-                }
-            }
-        }
+        let on_loop = crate::drive::closure::on_loops(model, &scenario.closures);
         let (mut drivers, mut dependent) = (Vec::new(), Vec::new());
         let mut efforts = vec![None; nj];
         for j in (0..nj).filter(|&j| on_loop[j]) {

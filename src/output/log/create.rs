@@ -82,6 +82,34 @@ impl LogWriter {
                 "protobuf",
             )?);
         }
+        let mut closure = Vec::new();
+        for c in &setup.scenario.closures {
+            let w = add_channel(
+                &mut writer,
+                wrench_sid,
+                &format!("/wrench/{}", c.name),
+                "protobuf",
+            )?;
+            let refs = if setup.analytic {
+                Some((
+                    add_channel(
+                        &mut writer,
+                        wrench_sid,
+                        &format!("/analytic/{}", c.name),
+                        "protobuf",
+                    )?,
+                    add_channel(
+                        &mut writer,
+                        wrench_sid,
+                        &format!("/error/{}", c.name),
+                        "protobuf",
+                    )?,
+                ))
+            } else {
+                None
+            };
+            closure.push((w, refs));
+        }
         let mut lagrange_channels = None;
         if setup.analytic {
             for (j, joint) in model.joints.iter().enumerate() {
@@ -101,12 +129,17 @@ impl LogWriter {
             }
         }
         // Joint stops: a free joint with a <limit>.
+        // (A loop's passive joints follow the closures: no stop acts on them.)
+        let on_loops = crate::drive::closure::on_loops(model, &setup.scenario.closures);
         let has_stops = model
             .joints
             .iter()
             .zip(&setup.scenario.drives)
-            .any(|(j, d)| {
-                j.limit.is_some() && matches!(d, crate::drive::scenario::Drive::Effort { .. })
+            .enumerate()
+            .any(|(k, (j, d))| {
+                j.limit.is_some()
+                    && !on_loops[k]
+                    && matches!(d, crate::drive::scenario::Drive::Effort { .. })
             });
         let mut impulse = Vec::new();
         if has_stops {
@@ -197,6 +230,7 @@ impl LogWriter {
             .iter()
             .map(|l| l.link)
             .chain(model.joints.iter().map(|j| j.child))
+            .chain(setup.scenario.closures.iter().map(|c| c.child))
         {
             scene_entity[l] = Some(0);
         }
@@ -221,6 +255,7 @@ impl LogWriter {
                 motion: motion_channels,
                 impulse,
                 actuator,
+                closure,
             },
             sequence: 0,
             buf: Vec::with_capacity(4096),
@@ -231,6 +266,12 @@ impl LogWriter {
                 .collect(),
             link_names: model.links.iter().map(|l| l.name.clone()).collect(),
             joint_child: model.joints.iter().map(|j| j.child).collect(),
+            closures: setup
+                .scenario
+                .closures
+                .iter()
+                .map(|c| (c.name.clone(), c.child, c.frame_in_child.translation.vector))
+                .collect(),
             lagrange_joints: match (model.joint_index("joint_a"), model.joint_index("joint_b")) {
                 (Some(a), Some(b)) if lagrange => Some((a, b)),
                 _ => None,
@@ -408,16 +449,36 @@ fn scenario_metadata(
         format!("{}", setup.display_stride.max(setup.stride)),
     );
     scenario.insert("compression".into(), setup.compression.name().into());
+    let on_loops = crate::drive::closure::on_loops(model, &sc.closures);
     for (j, d) in sc.drives.iter().enumerate() {
         let name = &model.joints[j].name;
         let text = match d {
             Drive::Fixed => continue,
             Drive::Prescribed(law) => format!("motion q(t) = {}", law.text()),
+            Drive::Effort { effort, q0, .. } if on_loops[j] => format!(
+                "passive loop joint, following the closures (effort {}, start guess q0 = {q0})",
+                effort.text()
+            ),
             Drive::Effort { effort, q0, v0 } => {
                 format!("effort {} from q0 = {q0}, v0 = {v0}", effort.text())
             }
         };
         scenario.insert(format!("joint.{name}"), text);
+    }
+    for c in &sc.closures {
+        let v = |x: &nalgebra::Vector3<f64>| format!("({}, {}, {})", x.x, x.y, x.z);
+        scenario.insert(
+            format!("closure.{}", c.name),
+            format!(
+                "{} between link \"{}\" at {} and link \"{}\" at {} (frame origins in each link's frame), axis {}",
+                c.kind.as_str(),
+                model.links[c.parent].name,
+                v(&c.frame_in_parent.translation.vector),
+                model.links[c.child].name,
+                v(&c.frame_in_child.translation.vector),
+                v(&c.axis)
+            ),
+        );
     }
     for (k, l) in sc.loads.iter().enumerate() {
         let axes = match l.axes {

@@ -220,6 +220,8 @@ fn label(at: &Vector3<f64>, text: String, rgba: [f64; 4]) -> fm::TextPrimitive {
 
 /// The colour of external loads' arrows.
 const LOAD_COLOR: [f64; 4] = [0.85, 0.1, 0.1, 1.0];
+/// The closures' reaction arrows: magenta, apart from the joints' palette.
+const CLOSURE_COLOR: [f64; 4] = [0.8, 0.1, 0.8, 1.0];
 
 /// Colour of the reaction arrow of joint k (a small fixed palette).
 fn joint_color(k: usize) -> [f64; 4] {
@@ -305,6 +307,9 @@ struct Channels {
     impulse: Vec<u16>,
     /// `/actuator/<joint>`, one per joint with an actuator, in model order.
     actuator: Vec<ActuatorChannel>,
+    /// `/wrench/<closure>`, and where the run has a reference `/analytic/<closure>` and
+    /// `/error/<closure>`, one per closure in the scenario's order.
+    closure: Vec<(u16, Option<(u16, u16)>)>,
 }
 
 /// The file and the message builders; lives on the writer thread once the file is set up.
@@ -319,6 +324,8 @@ struct LogWriter {
     link_names: Vec<String>,
     /// The child link of each joint.
     joint_child: Vec<usize>,
+    /// Each closure's name, child link and origin in the child link's frame.
+    closures: Vec<(String, usize, Vector3<f64>)>,
     /// Joints A and B of the seed arm, for the Lagrange error channel.
     lagrange_joints: Option<(usize, usize)>,
     root_is_world: bool,

@@ -140,7 +140,8 @@ impl RunLog {
     }
 
     /// Logs the results of one instant (call it for every step; it keeps one in `stride`, and
-    /// the last): `reference` is the reference wrench of every joint, `motion` the reference
+    /// the last): `reference` is the reference wrench of every joint (then of every closure,
+    /// for a run with closures), `motion` the reference
     /// motion of every joint (runs with free joints), `lagrange` the seed's (M12, F23).
     pub fn log(
         &mut self,
@@ -171,6 +172,7 @@ impl RunLog {
         it.r.impulses.clone_from(&r.impulses);
         it.r.motors.clone_from(&r.motors);
         it.r.friction.clone_from(&r.friction);
+        it.r.closures.clone_from(&r.closures);
         it.has_reference = reference.is_some();
         it.reference.clear();
         it.reference.extend_from_slice(reference.unwrap_or(&[]));

@@ -113,6 +113,29 @@ impl LogWriter {
                 ));
             }
         }
+        for (i, w) in r.closures.iter().enumerate() {
+            let Some((name, child, point)) = self.closures.get(i) else {
+                break;
+            };
+            let child = *child;
+            let e = self.scene_entity[child].expect("every closure's child has an entity");
+            // The closure's origin, on the child link: where its force acts.
+            let at_world = (r.link_poses[child] * nalgebra::Point3::from(*point)).coords;
+            let (at, f) = local(child, &at_world, &w.force_world);
+            if let Some(a) = arrow(&at, &f, CLOSURE_COLOR, &scale) {
+                scene.entities[e].arrows.push(a);
+                let (text_at, _) = local(child, &tip(&at_world, &w.force_world), &f);
+                labels.entities[e].texts.push(label(
+                    &text_at,
+                    format!(
+                        "closure {name} on {} {:.2} N",
+                        self.link_names[child],
+                        w.force_world.norm()
+                    ),
+                    CLOSURE_COLOR,
+                ));
+            }
+        }
         let loads = self.channels.loads;
         let written = self.write_proto(loads, t, &scene);
         self.scene_msg = scene;
@@ -223,8 +246,29 @@ impl LogWriter {
             let ch = self.channels.wrench[k];
             self.write_proto(ch, t, &Wrench::new(&r.wrenches[k], kind, &axis))?;
         }
+        // /wrench/<closure>, /analytic/<closure>, /error/<closure>
+        let nj = r.wrenches.len();
+        let fixed = crate::model::JointKind::Fixed;
+        for (i, w) in r.closures.iter().enumerate() {
+            let Some(&(ch, refs)) = self.channels.closure.get(i) else {
+                break;
+            };
+            self.write_proto(ch, t, &Wrench::new(w, fixed, &Vector3::x()))?;
+            if let (Some((ca, ce)), Some(e)) = (refs, reference.and_then(|x| x.get(nj + i))) {
+                let diff = JointWrench {
+                    force: w.force - e.force,
+                    torque: w.torque - e.torque,
+                    force_world: w.force_world - e.force_world,
+                    torque_world: w.torque_world - e.torque_world,
+                    actuation: 0.0,
+                    limit: 0.0,
+                };
+                self.write_proto(ca, t, &Wrench::new(e, fixed, &Vector3::x()))?;
+                self.write_proto(ce, t, &Wrench::new(&diff, fixed, &Vector3::x()))?;
+            }
+        }
         if let Some(refw) = reference {
-            for (j, e) in refw.iter().enumerate() {
+            for (j, e) in refw.iter().enumerate().take(nj) {
                 let (kind, axis) = (self.joints[j].0, self.joints[j].1);
                 let s = &r.wrenches[j];
                 let diff = JointWrench {
