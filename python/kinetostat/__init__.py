@@ -131,6 +131,12 @@ class Run:
         self.wrench_error = (
             None if self.reference_wrench is None else self.wrench - self.reference_wrench
         )
+        #: The closures' names (a scenario's ``[[closures]]``), and their wrenches: the parent
+        #: link on the child link, about the closure's origin, in the closure frame's axes and
+        #: in world axes (N x closures x 6, force then moment), where the run has closures.
+        self.closures: List[str] = list(arrays.get("closures", []))
+        self.closure_wrench: Optional[np.ndarray] = arrays.get("closure_wrench")
+        self.closure_wrench_world: Optional[np.ndarray] = arrays.get("closure_wrench_world")
         #: The run's report, as the command line's ``--json`` gives it (a dict).
         self.report: Dict[str, Any] = json.loads(arrays["report"])
         #: The MCAP file written, if the run was logged.
@@ -143,7 +149,8 @@ class Run:
 
     @property
     def reference(self) -> Optional[str]:
-        """The kind of reference: "closed_form", "rnea", "forward_dynamics", or None."""
+        """The kind of reference: "closed_form", "rnea", "forward_dynamics", "closed_chain",
+        or None."""
         return self.report.get("reference")
 
     def joint(self, name: str) -> JointView:

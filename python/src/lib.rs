@@ -428,6 +428,9 @@ struct Gathered {
     /// Per joint with an actuator: its motor's [`MOTOR_FIELDS`] at every instant (NaN where
     /// the instant has no motor point, or a current or copper loss is not given).
     motors: Vec<[Vec<f64>; 6]>,
+    /// Per closure at every instant: its wrench (closure axes, then world axes).
+    closure: Vec<f64>,
+    closure_world: Vec<f64>,
 }
 
 /// The names of a motor's arrays, in the order `Gathered::motors` holds them.
@@ -471,6 +474,8 @@ impl Gathered {
             friction: Vec::with_capacity(per),
             actuated,
             motors,
+            closure: Vec::new(),
+            closure_world: Vec::new(),
         }
     }
 
@@ -488,6 +493,10 @@ impl Gathered {
             self.actuation.push(w.actuation);
             self.wrench.extend(six(w, false));
             self.wrench_world.extend(six(w, true));
+        }
+        for w in &r.closures {
+            self.closure.extend(six(w, false));
+            self.closure_world.extend(six(w, true));
         }
         for j in 0..r.joints.len() {
             self.friction
@@ -543,6 +552,12 @@ fn run<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = scenario.model.clone();
     let model_names: Vec<String> = model.joints.iter().map(|j| j.name.clone()).collect();
+    let closure_names: Vec<String> = scenario
+        .inner
+        .closures
+        .iter()
+        .map(|c| c.name.clone())
+        .collect();
     let mut s = scenario.inner.clone();
     apply_mimics(&model, &mut s, "scenario").map_err(err)?;
     s.validate(&model).map_err(err)?;
@@ -615,6 +630,16 @@ fn run<'py>(
         motors.set_item(&model_names[j], m)?;
     }
     d.set_item("motors", motors)?;
+    // The closures' wrenches (instants × closures × 6), and their names.
+    let nc = closure_names.len();
+    if nc > 0 && gathered.closure.len() == 6 * n * nc {
+        d.set_item("closure_wrench", arr(gathered.closure).reshape([n, nc, 6])?)?;
+        d.set_item(
+            "closure_wrench_world",
+            arr(gathered.closure_world).reshape([n, nc, 6])?,
+        )?;
+    }
+    d.set_item("closures", closure_names)?;
     d.set_item("report", json)?;
     d.set_item("log", summary.map(|s| s.path))?;
     Ok(d)

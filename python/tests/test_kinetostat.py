@@ -286,6 +286,24 @@ def test_free_joints_carry_the_reference_motion():
     assert np.abs(run.q[:, pivot] - run.reference_q[:, pivot]).max() < 1e-8
 
 
+
+def test_a_closed_chain_gives_its_closure_wrench():
+    """robots/slider_crank.toml: the piston (0.4 kg) slides along world X on a passive
+    prismatic joint (no axial force) and translates only, so along X the wrist pin's force on
+    it is all that accelerates it: F_x = m_p * x'' at every instant (Newton's second law on one
+    body, to rounding of the 1-3 N loads: 1e-12 N)."""
+    sc = ks.Scenario.from_toml(str(ROBOTS / "slider_crank.toml"))
+    run = ks.simulate(None, sc)
+    assert run.closures == ["wrist_pin"]
+    assert run.reference == "closed_chain"
+    assert run.closure_wrench.shape == (len(run.t), 1, 6)
+    slider = run.joints.index("slider_joint")
+    assert np.abs(run.actuation[:, slider]).max() < 1e-12
+    fx = run.closure_wrench_world[:, 0, 0]
+    assert np.abs(fx - 0.4 * run.qdd[:, slider]).max() < 1e-12
+    assert run.report["closures"]["mobility"]["redundant"] == 3
+
+
 # The seed arm with a gearbox and motor on joint A (the scenario of tests/it/actuators.rs).
 ACT = dict(N=50.0, eta_d=0.9, eta_b=0.8, J=2e-6 + 1e-6, cv=1e-5, cc=1e-3, kt=0.05, R=1.5)
 

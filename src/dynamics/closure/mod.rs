@@ -228,8 +228,12 @@ impl Loops {
     /// Newton on φ = 0 in the dependent coordinates of `q`; the largest |φ| reached and the
     /// iterations taken.
     fn solve_positions(&self, model: &Model, q: &mut [f64]) -> (f64, usize) {
+        // Newton converges quadratically: it is taken on past the tolerance until the residual
+        // is at rounding (POLISHED) or stops falling, so that what the tolerance admits is not
+        // left in the positions; the previous iterate is kept if a step made things worse.
+        const POLISHED: f64 = 1e-15;
         let mut phi = DVector::zeros(self.m);
-        let mut best = f64::INFINITY;
+        let mut prev: Option<(f64, Vec<f64>)> = None;
         for it in 0..=MAX_NEWTON {
             let poses = model.forward_kinematics(q);
             self.residuals(&poses, &mut phi);
@@ -237,19 +241,31 @@ impl Loops {
             if !res.is_finite() {
                 return (f64::INFINITY, it);
             }
-            best = res;
-            if res <= POSITION_TOLERANCE || it == MAX_NEWTON {
+            if let Some((p, saved)) = &prev
+                && *p <= POSITION_TOLERANCE
+                && res >= 0.5 * p
+            {
+                if res > *p {
+                    for &j in &self.dependent {
+                        q[j] = saved[j];
+                    }
+                    return (*p, it);
+                }
+                return (res, it);
+            }
+            if res <= POLISHED || it == MAX_NEWTON {
                 return (res, it);
             }
             let g = self.jacobian(model, &poses, &self.dependent);
             let Ok(step) = g.svd(true, true).solve(&phi, 1e-14) else {
                 return (res, it);
             };
+            prev = Some((res, q.to_vec()));
             for (i, &j) in self.dependent.iter().enumerate() {
                 q[j] -= step[i];
             }
         }
-        (best, MAX_NEWTON)
+        (prev.map_or(f64::INFINITY, |p| p.0), MAX_NEWTON)
     }
 
     /// The ranks at the assembled start pose: the mobility, refusals, the redundancy.
