@@ -59,7 +59,7 @@ use kinetostat::run::scenario_file::{RobotSource, ScenarioFile};
 use nalgebra::{Isometry3, Vector2, Vector3};
 use std::f64::consts::PI;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Gravity's magnitude in all three scenarios (m/s²), along −Y.
@@ -82,9 +82,11 @@ const REL_TOL: f64 = 1e-10;
 /// leaves a factor of 10.
 const POS_TOL: f64 = 1e-10;
 
-/// The tool's orientation over the parallelogram arm's run (rad): the issue's bound. The tool's
-/// angle is θ1 + q_elbow, with q_elbow = −θ1 from the loop solve: its error is the loop
-/// solve's, which Newton's last (quadratically converging) iteration puts at rounding, ~1e-15.
+/// The tool's orientation over the parallelogram arm's run (rad): the issue's bound, asserted as
+/// stated. The tool's angle is θ1 + q_elbow, with q_elbow = −θ1 from the loop solve, so its error
+/// is the loop solve's. A solve that stops as soon as the residual is below 1e-12 m can leave up
+/// to 1e-12 / 0.25 m = 4e-12 rad through the forearm's 0.25 m lever; the bound holds only where
+/// Newton's last, quadratically converging iteration lands at rounding (~1e-15 rad).
 const TOOL_LEVEL_TOL: f64 = 1e-12;
 
 /// The closures' position residual the simulator reports, against its stated convergence of
@@ -251,7 +253,6 @@ fn planar_solve(bodies: &[(Body2, Motion2)], joints: &[Joint2]) -> Vec<(V2, f64)
     assert_eq!(next, n, "the planar system is not square");
     let mut a = vec![vec![0.0; n + 1]; n];
     for (k, (b, s)) in bodies.iter().enumerate() {
-        let c = s.point(b.com());
         let f = (s.acc(b.com()) - gravity2()) * b.m;
         a[3 * k][n] = f.x;
         a[3 * k + 1][n] = f.y;
@@ -511,7 +512,11 @@ struct FbKin {
 fn fb_positions(th2: f64) -> (f64, f64) {
     let (a, b, c, d) = (FB_A, FB_B, FB_C, FB_D);
     let (s2, c2) = th2.sin_cos();
-    let (k1, k2, k3) = (d / a, d / c, (a * a - b * b + c * c + d * d) / (2.0 * a * c));
+    let (k1, k2, k3) = (
+        d / a,
+        d / c,
+        (a * a - b * b + c * c + d * d) / (2.0 * a * c),
+    );
     let (qa, qb, qc) = (c2 - k1 - k2 * c2 + k3, -2.0 * s2, k1 - (k2 + 1.0) * c2 + k3);
     let th4 = 2.0 * ((-qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa)).atan();
     let (k4, k5) = (d / b, (c * c - d * d - a * a - b * b) / (2.0 * a * b));
@@ -604,7 +609,11 @@ fn fb_loads(k: &FbKin) -> FbLoads {
         },
     ];
     let x = planar_solve(
-        &[(FB_CRANK, crank), (FB_COUPLER, coupler), (FB_ROCKER, rocker)],
+        &[
+            (FB_CRANK, crank),
+            (FB_COUPLER, coupler),
+            (FB_ROCKER, rocker),
+        ],
         &joints,
     );
     FbLoads {
@@ -631,7 +640,7 @@ fn fb_loads_sequential(k: &FbKin) -> FbLoads {
     // p × F = m3 and q × F = −m2, with p = B − O4, q = B − A: rows (−p.y, p.x), (−q.y, q.x).
     let (p, q) = (b - o4, b - a);
     let det = cross(p, q);
-    let f23 = v2((m3 * q.x + m2 * p.x) / -det, (-m2 * -p.y - m3 * -q.y) / -det);
+    let f23 = v2((m3 * q.x + m2 * p.x) / det, (m2 * p.y + m3 * q.y) / det);
     let f03 = f3 - f23;
     let f12 = f2 + f23;
     let f01 = f1 + f12;
@@ -897,4 +906,1326 @@ fn energies(model: &Model, motions: &[LinkMotion3], g: &Vector3<f64>) -> (f64, f
         v -= link.mass * g.dot(&(lm.pose.translation.vector + d));
     }
     (t, v)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Running the simulator.
+
+/// One instant of a run, as reported.
+struct Step {
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    wrenches: Vec<JointWrench>,
+    closures: Vec<JointWrench>,
+    poses: Vec<Isometry3<f64>>,
+    residual: f64,
+}
+
+/// The mobility report, copied out of the simulation.
+struct Mob {
+    constraints: usize,
+    rank: usize,
+    redundant: usize,
+    indeterminate: Vec<(String, String)>,
+}
+
+struct Run {
+    model: Arc<Model>,
+    gravity: Vector3<f64>,
+    closures: Vec<String>,
+    mobility: Option<Mob>,
+    steps: Vec<Step>,
+}
+
+impl Run {
+    fn joint(&self, name: &str) -> usize {
+        self.model
+            .joint_index(name)
+            .unwrap_or_else(|| panic!("no joint {name}"))
+    }
+
+    fn link(&self, name: &str) -> usize {
+        self.model
+            .link_index(name)
+            .unwrap_or_else(|| panic!("no link {name}"))
+    }
+
+    fn closure(&self, name: &str) -> usize {
+        self.closures
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no closure {name}"))
+    }
+}
+
+fn simulate(f: ScenarioFile) -> Run {
+    let model = Arc::new(f.model);
+    let gravity = f.scenario.gravity;
+    let closures = f.scenario.closures.iter().map(|c| c.name.clone()).collect();
+    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap_or_else(|e| panic!("{e}"));
+    let mut steps = Vec::new();
+    sim.run(|r| {
+        steps.push(Step {
+            t: r.time,
+            q: r.joints.iter().map(|j| j.position).collect(),
+            qd: r.joints.iter().map(|j| j.velocity).collect(),
+            qdd: r.joints.iter().map(|j| j.acceleration).collect(),
+            wrenches: r.wrenches.clone(),
+            closures: r.closures.clone(),
+            poses: r.link_poses.clone(),
+            residual: r.closure_residual,
+        });
+        Ok(())
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mobility = sim.mobility().map(|m| Mob {
+        constraints: m.constraints,
+        rank: m.rank,
+        redundant: m.redundant,
+        indeterminate: m
+            .indeterminate
+            .iter()
+            .map(|i| (i.element.clone(), i.component.to_string()))
+            .collect(),
+    });
+    Run {
+        model,
+        gravity,
+        closures,
+        mobility,
+        steps,
+    }
+}
+
+fn run_file(file: &str) -> Run {
+    simulate(ScenarioFile::read(&robots().join(file)).unwrap_or_else(|e| panic!("{file}: {e}")))
+}
+
+/// A scenario given as text, its robot read from `robots/`.
+fn run_text(text: &str) -> Run {
+    simulate(parse(text).unwrap_or_else(|e| panic!("{e}\n{text}")))
+}
+
+fn parse(text: &str) -> kinetostat::Result<ScenarioFile> {
+    ScenarioFile::parse(
+        text,
+        "closed_chains.toml",
+        Some(&robots()),
+        RobotSource::Files,
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Comparing.
+
+/// The worst error of one quantity over a run.
+#[derive(Clone, Debug, Default)]
+struct Row {
+    name: String,
+    /// The largest |simulated − closed form| (vector norm for vectors).
+    err: f64,
+    /// Its time.
+    at: f64,
+    /// The run's largest magnitude of the quantity (closed form).
+    scale: f64,
+    /// For a quantity that must vanish: the row whose scale it is measured against.
+    against: Option<String>,
+    /// The bound on err / scale (REL_TOL unless set).
+    tol: f64,
+}
+
+/// Every compared quantity of one run, asserted together at the end (so a failure lists them
+/// all).
+struct Compare {
+    what: String,
+    rows: Vec<Row>,
+}
+
+impl Compare {
+    fn new(what: &str) -> Compare {
+        Compare {
+            what: what.to_string(),
+            rows: Vec::new(),
+        }
+    }
+
+    fn row(&mut self, name: &str) -> &mut Row {
+        if let Some(i) = self.rows.iter().position(|r| r.name == name) {
+            &mut self.rows[i]
+        } else {
+            self.rows.push(Row {
+                name: name.to_string(),
+                tol: REL_TOL,
+                ..Row::default()
+            });
+            self.rows.last_mut().unwrap()
+        }
+    }
+
+    /// One sample of an error `err` of a quantity of magnitude `mag`.
+    fn add(&mut self, name: &str, t: f64, err: f64, mag: f64) {
+        let r = self.row(name);
+        assert!(err.is_finite(), "{name} at t = {t}: not finite");
+        if err > r.err {
+            r.err = err;
+            r.at = t;
+        }
+        r.scale = r.scale.max(mag);
+    }
+
+    fn scalar(&mut self, name: &str, t: f64, sim: f64, cf: f64) {
+        self.add(name, t, (sim - cf).abs(), cf.abs());
+    }
+
+    fn planar(&mut self, name: &str, t: f64, sim: &Vector3<f64>, cf: V2) {
+        self.add(name, t, (v2(sim.x, sim.y) - cf).norm(), cf.norm());
+    }
+
+    /// A quantity that must vanish, measured against another row's scale.
+    fn zero(&mut self, name: &str, t: f64, value: f64, against: &str) {
+        self.add(name, t, value.abs(), 0.0);
+        self.row(name).against = Some(against.to_string());
+    }
+
+    /// An absolute bound `tol` (positions, residuals): the scale is 1.
+    fn absolute(&mut self, name: &str, t: f64, err: f64, tol: f64) {
+        self.add(name, t, err, 1.0);
+        self.row(name).tol = tol;
+    }
+
+    /// Prints every row and asserts each relative error is within its bound.
+    fn finish(&self) {
+        println!("{}: worst errors over the run", self.what);
+        let mut bad = Vec::new();
+        for r in &self.rows {
+            let scale = match &r.against {
+                Some(o) => self.rows.iter().find(|x| &x.name == o).unwrap().scale,
+                None => r.scale,
+            };
+            // A quantity that is zero all along (a held driver's rates): absolute.
+            let scale = if scale == 0.0 && r.against.is_none() {
+                1.0
+            } else {
+                scale
+            };
+            assert!(scale > 0.0, "{}: {} has no scale", self.what, r.name);
+            let rel = r.err / scale;
+            println!(
+                "  {:<42} {:>10.3e} of {:>10.3e} = {:>9.2e} (t = {:.3})",
+                r.name, r.err, scale, rel, r.at
+            );
+            if rel.is_nan() || rel > r.tol {
+                bad.push(format!(
+                    "{} {rel:.2e} (bound {:.0e}) at t = {:.3}",
+                    r.name, r.tol, r.at
+                ));
+            }
+        }
+        assert!(bad.is_empty(), "{}: beyond the bounds: {bad:?}", self.what);
+    }
+}
+
+/// The determinate in-plane part of a revolute's (or a closure's) wrench against the closed
+/// form: the in-plane force and the moment about Z (the torque for a driver, which must also be
+/// its actuation; zero at a passive pin, against the row `moment_scale`).
+fn check_pin(
+    c: &mut Compare,
+    name: &str,
+    t: f64,
+    w: &JointWrench,
+    force: V2,
+    torque: Option<f64>,
+    moment_scale: &str,
+) {
+    c.planar(&format!("{name} in-plane force"), t, &w.force_world, force);
+    match torque {
+        Some(tau) => {
+            c.scalar(&format!("{name} torque z"), t, w.torque_world.z, tau);
+            c.scalar(&format!("{name} actuation"), t, w.actuation, tau);
+        }
+        None => {
+            c.zero(
+                &format!("{name} torque z (passive)"),
+                t,
+                w.torque_world.z,
+                moment_scale,
+            );
+            c.zero(
+                &format!("{name} actuation (passive)"),
+                t,
+                w.actuation,
+                moment_scale,
+            );
+        }
+    }
+}
+
+/// The reported joint states against the closed form's (q, q̇, q̈) by joint name: positions
+/// absolute (angles modulo 2π), rates relative.
+fn check_states(c: &mut Compare, run: &Run, s: &Step, states: &[(&str, (f64, f64, f64))]) {
+    for &(name, (q, qd, qdd)) in states {
+        let j = run.joint(name);
+        let dq = if run.model.joints[j].kind == JointKind::Prismatic {
+            s.q[j] - q
+        } else {
+            wrap(s.q[j] - q)
+        };
+        c.absolute(&format!("{name} position"), s.t, dq.abs(), POS_TOL);
+        c.scalar(&format!("{name} velocity"), s.t, s.qd[j], qd);
+        c.scalar(&format!("{name} acceleration"), s.t, s.qdd[j], qdd);
+    }
+}
+
+/// What every closed-chain run must show besides its closed form: the loop residual within
+/// Newton's stated convergence, the reported poses those of the model's forward kinematics at
+/// the reported positions (so the twists derived from them are the simulator's motion), each
+/// wrench's joint-frame components the world ones turned into the child's frame (closures: the
+/// child-side closure frame, here the child link's axes), and the power balance
+/// `Σ_drivers actuation q̇ = d(T + V)/dt`, relative to the largest of its three terms over the
+/// run.
+fn check_common(c: &mut Compare, run: &Run, s: &Step, drivers: &[&str], closures: &[(&str, &str)]) {
+    c.absolute("closure residual (m or rad)", s.t, s.residual, RESIDUAL_TOL);
+    let fk = run.model.forward_kinematics(&s.q);
+    let pose_err = fk
+        .iter()
+        .zip(&s.poses)
+        .map(|(a, b)| {
+            (a.translation.vector - b.translation.vector)
+                .norm()
+                .max(a.rotation.angle_to(&b.rotation))
+        })
+        .fold(0.0, f64::max);
+    // The poses are composed from the same positions by the same kind of products: rounding,
+    // ~1e-16 m and rad; 1e-12 says "the same poses".
+    c.absolute("link poses vs forward kinematics", s.t, pose_err, 1e-12);
+    let frames = |w: &JointWrench, child: usize| {
+        let r = s.poses[child].rotation.inverse();
+        (
+            (r * w.force_world - w.force).norm() + (r * w.torque_world - w.torque).norm(),
+            w.force.norm() + w.torque.norm(),
+        )
+    };
+    for (j, w) in run.model.joints.iter().zip(&s.wrenches) {
+        let (e, m) = frames(w, j.child);
+        c.add("joint wrench frames", s.t, e, m);
+    }
+    for &(name, child) in closures {
+        let (e, m) = frames(&s.closures[run.closure(name)], run.link(child));
+        c.add("closure wrench frames", s.t, e, m);
+    }
+    let ms = link_motions(&run.model, &s.q, &s.qd, &s.qdd);
+    let (dt, dv) = energy_rates(&run.model, &ms, &run.gravity);
+    let p_in: f64 = drivers
+        .iter()
+        .map(|n| {
+            let j = run.joint(n);
+            s.wrenches[j].actuation * s.qd[j]
+        })
+        .sum();
+    c.add(
+        "power balance",
+        s.t,
+        (p_in - dt - dv).abs(),
+        p_in.abs().max(dt.abs()).max(dv.abs()),
+    );
+}
+
+/// The out-of-plane components: statically indeterminate in a planar loop.
+const OUT_OF_PLANE: [&str; 3] = ["force z", "torque x", "torque y"];
+
+/// The mobility report: `redundant` redundant constraints, rank + redundant = constraints, and
+/// every indeterminate component an out-of-plane one of an element of the loop (in-plane
+/// components are determinate, and so is everything off the loop).
+fn check_mobility(run: &Run, redundant: usize, loop_elements: &[&str]) {
+    let m = run
+        .mobility
+        .as_ref()
+        .expect("a closed chain reports its mobility");
+    println!(
+        "mobility: {} constraints, rank {}, {} redundant; indeterminate: {:?}",
+        m.constraints, m.rank, m.redundant, m.indeterminate
+    );
+    assert_eq!(m.redundant, redundant, "redundant constraints");
+    assert_eq!(m.rank + m.redundant, m.constraints);
+    assert!(
+        m.indeterminate.len() >= redundant,
+        "{redundant} redundant constraints leave at least as many indeterminate components, got {:?}",
+        m.indeterminate
+    );
+    for (element, component) in &m.indeterminate {
+        assert!(
+            OUT_OF_PLANE.contains(&component.as_str()),
+            "{element} {component}: an in-plane component is determinate"
+        );
+        assert!(
+            loop_elements.contains(&element.as_str()),
+            "{element} {component}: not an element of the loop {loop_elements:?}"
+        );
+    }
+}
+
+fn minus(a: (f64, f64, f64), b: (f64, f64, f64)) -> (f64, f64, f64) {
+    (a.0 - b.0, a.1 - b.1, a.2 - b.2)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The closed forms' joint positions (the URDF trees' coordinates).
+
+fn sc_states(k: &ScKin) -> [(&'static str, (f64, f64, f64)); 3] {
+    [
+        ("crank_joint", k.th),
+        ("rod_joint", minus(k.phi, k.th)),
+        ("slider_joint", k.x),
+    ]
+}
+
+fn fb_states(k: &FbKin) -> [(&'static str, (f64, f64, f64)); 3] {
+    [
+        ("crank_joint", k.th2),
+        ("coupler_joint", minus(k.th3, k.th2)),
+        ("rocker_joint", k.th4),
+    ]
+}
+
+fn pa_states(th1: (f64, f64, f64), psi: (f64, f64, f64)) -> [(&'static str, (f64, f64, f64)); 4] {
+    [
+        ("shoulder", th1),
+        ("elbow", minus(psi, th1)),
+        ("elbow_drive", psi),
+        ("rod_joint", minus(th1, psi)),
+    ]
+}
+
+/// The joint position vector (model order) from named values; the others zero.
+fn q_of(model: &Model, states: &[(&str, (f64, f64, f64))], which: usize) -> Vec<f64> {
+    let mut q = vec![0.0; model.joints.len()];
+    for &(name, s) in states {
+        q[model.joint_index(name).unwrap()] = [s.0, s.1, s.2][which];
+    }
+    q
+}
+
+// ---------------------------------------------------------------------------------------------
+// The closed forms by themselves.
+
+/// The fourth-order central difference `(−f(t+2h) + 8 f(t+h) − 8 f(t−h) + f(t−2h)) / 12h`,
+/// h = 5e-4: truncation `h⁴ f⁽⁵⁾ / 30`, measured at 5.4e-8 of the derivative's scale with
+/// h = 1e-3 (the four-bar's θ4'' at θ̇2 = 12 rad/s), so ~3.4e-9 here; rounding `ε |f| / h`
+/// ≈ 1e-12 of the scale.
+fn d1(f: &dyn Fn(f64) -> f64, t: f64) -> f64 {
+    let h = 5e-4;
+    (-f(t + 2.0 * h) + 8.0 * f(t + h) - 8.0 * f(t - h) + f(t - 2.0 * h)) / (12.0 * h)
+}
+
+/// Rates against differences of the quantity they are the rate of: `pairs` gives, per name,
+/// the claimed rate and the function to difference. Bound 1e-7 of the run's scale: some 30
+/// times the difference's truncation (see [`d1`]), and far below a wrong term (≳ 1e-3).
+/// A rate's name, the rate, and the function it is the rate of.
+type RateOf<'a> = (&'a str, &'a dyn Fn(f64) -> f64, &'a dyn Fn(f64) -> f64);
+
+fn check_rates(what: &str, ts: &[f64], pairs: &[RateOf]) {
+    let mut c = Compare::new(what);
+    for &t in ts {
+        for (name, rate, of) in pairs {
+            c.scalar(name, t, d1(*of, t), rate(t));
+        }
+    }
+    for r in &mut c.rows {
+        r.tol = 1e-7;
+    }
+    c.finish();
+}
+
+fn samples(n: usize, t0: f64, t1: f64) -> Vec<f64> {
+    (0..n)
+        .map(|i| t0 + (t1 - t0) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The crank spinning up: θ = 10 t + 3 t² (so θ̈ ≠ 0 exercises every term).
+fn sc_spin_up(t: f64) -> (f64, f64, f64) {
+    (10.0 * t + 3.0 * t * t, 10.0 + 6.0 * t, 6.0)
+}
+
+fn sc_constant(t: f64) -> (f64, f64, f64) {
+    (10.0 * t, 10.0, 0.0)
+}
+
+/// The four-bar's shipped law θ2 = 2π t.
+fn fb_constant(t: f64) -> (f64, f64, f64) {
+    (2.0 * PI * t, 2.0 * PI, 0.0)
+}
+
+fn fb_spin_up(t: f64) -> (f64, f64, f64) {
+    (2.0 * PI * t + 2.0 * t * t, 2.0 * PI + 4.0 * t, 4.0)
+}
+
+fn pa_held(_: f64) -> (f64, f64, f64) {
+    (0.0, 0.0, 0.0)
+}
+
+#[test]
+fn closed_form_slider_crank_rates_are_the_derivatives_of_its_positions() {
+    let k = |t: f64| sc_kinematics(sc_spin_up(t));
+    check_rates(
+        "slider-crank rates vs differences",
+        &samples(97, 0.01, 1.5),
+        &[
+            ("phi'", &|t| k(t).phi.1, &|t| k(t).phi.0),
+            ("phi''", &|t| k(t).phi.2, &|t| k(t).phi.1),
+            ("x'", &|t| k(t).x.1, &|t| k(t).x.0),
+            ("x''", &|t| k(t).x.2, &|t| k(t).x.1),
+        ],
+    );
+    // The loop itself: the rod's tip on the cylinder's line, at the rod's length from the pin
+    // (sums of terms ≤ 0.25 m: rounding ~1e-16 m; 1e-15 allows a few).
+    for t in samples(97, 0.0, 1.5) {
+        let k = k(t);
+        let a = rot(k.th.0, v2(SC_R, 0.0));
+        let b = a + rot(k.phi.0, v2(SC_L, 0.0));
+        assert!(
+            (b - v2(k.x.0, 0.0)).norm() < 1e-15,
+            "t = {t}: {b:?} vs {}",
+            k.x.0
+        );
+    }
+}
+
+#[test]
+fn closed_form_four_bar_freudenstein_against_two_circles() {
+    let (a, b, c, d) = (FB_A, FB_B, FB_C, FB_D);
+    let mut worst: f64 = 0.0;
+    for th2 in samples(721, 0.0, 2.0 * PI) {
+        let (th3, th4) = fb_positions(th2);
+        // B where the circle of radius b about A meets the circle of radius c about O4, on the
+        // side of the line A→O4 that turns counterclockwise from it (the open branch: at
+        // θ2 = 0, B above the ground line).
+        let pa = rot(th2, v2(a, 0.0));
+        let s = v2(d, 0.0) - pa;
+        let gamma = ((b * b + s.norm_squared() - c * c) / (2.0 * b * s.norm())).acos();
+        let th3_c = s.y.atan2(s.x) + gamma;
+        let pb = pa + rot(th3_c, v2(b, 0.0));
+        let th4_c = (pb.y).atan2(pb.x - d);
+        worst = worst
+            .max(wrap(th3 - th3_c).abs())
+            .max(wrap(th4 - th4_c).abs());
+        // Four terms ≤ 0.3 m: rounding ~1e-16 m, 1e-15 allows a few.
+        let loop_residual = pa + rot(th3, v2(b, 0.0)) - rot(th4, v2(c, 0.0)) - v2(d, 0.0);
+        assert!(
+            loop_residual.norm() < 1e-15,
+            "θ2 = {th2}: {loop_residual:?}"
+        );
+        assert!(
+            (1.62..2.50).contains(&th4),
+            "θ2 = {th2}: the rocker at {th4}"
+        );
+    }
+    println!("Freudenstein vs two circles: {worst:.2e} rad");
+    // Both are a few roundings of angles of order 1: 1e-13 rad.
+    assert!(worst < 1e-13);
+}
+
+#[test]
+fn closed_form_four_bar_rates_are_the_derivatives_of_its_angles() {
+    let k = |t: f64| fb_kinematics(fb_spin_up(t));
+    check_rates(
+        "four-bar rates vs differences",
+        &samples(97, 0.01, 1.5),
+        &[
+            ("theta3'", &|t| k(t).th3.1, &|t| k(t).th3.0),
+            ("theta3''", &|t| k(t).th3.2, &|t| k(t).th3.1),
+            ("theta4'", &|t| k(t).th4.1, &|t| k(t).th4.0),
+            ("theta4''", &|t| k(t).th4.2, &|t| k(t).th4.1),
+        ],
+    );
+}
+
+/// Each mechanism's loads by two methods, at many instants: the sequential elimination and the
+/// matrix method are different orders of the same equations, so they agree to rounding. 1e-12
+/// of each quantity's scale: a 15 × 15 elimination and a dozen products (~1e-14) with room.
+#[test]
+fn closed_form_loads_two_ways() {
+    let mut c = Compare::new("closed forms: sequential vs matrix method");
+    for t in samples(201, 0.0, 1.5) {
+        let (s, m) = (
+            sc_loads(&sc_kinematics(sc_spin_up(t))),
+            sc_loads_matrix(&sc_kinematics(sc_spin_up(t))),
+        );
+        c.scalar("slider-crank tau", t, m.tau, s.tau);
+        for (n, x, y) in [
+            ("slider-crank F01", m.f01, s.f01),
+            ("slider-crank F12", m.f12, s.f12),
+            ("slider-crank F23", m.f23, s.f23),
+            ("slider-crank F03", m.f03, s.f03),
+        ] {
+            c.planar(n, t, &Vector3::new(x.x, x.y, 0.0), y);
+        }
+        c.scalar("slider-crank M03", t, m.m03, s.m03);
+        let k = fb_kinematics(fb_spin_up(t));
+        let (m, s) = (fb_loads(&k), fb_loads_sequential(&k));
+        c.scalar("four-bar tau", t, m.tau, s.tau);
+        for (n, x, y) in [
+            ("four-bar F01", m.f01, s.f01),
+            ("four-bar F12", m.f12, s.f12),
+            ("four-bar F23", m.f23, s.f23),
+            ("four-bar F03", m.f03, s.f03),
+        ] {
+            c.planar(n, t, &Vector3::new(x.x, x.y, 0.0), y);
+        }
+        for (variant, psi) in [("held", pa_held(t)), ("moving", pa_drive_moving(t))] {
+            let (s, m) = (
+                pa_loads(pa_shoulder(t), psi),
+                pa_loads_matrix(pa_shoulder(t), psi),
+            );
+            c.scalar(&format!("arm ({variant}) tau_s"), t, m.tau_s, s.tau_s);
+            c.scalar(&format!("arm ({variant}) tau_d"), t, m.tau_d, s.tau_d);
+            c.scalar(&format!("arm ({variant}) M_T"), t, m.m_t, s.m_t);
+            for (n, x, y) in [
+                ("F_S", m.f_s, s.f_s),
+                ("F_E", m.f_e, s.f_e),
+                ("F_T", m.f_t, s.f_t),
+                ("F_D", m.f_d, s.f_d),
+                ("F_Q", m.f_q, s.f_q),
+                ("F_P", m.f_p, s.f_p),
+            ] {
+                c.planar(
+                    &format!("arm ({variant}) {n}"),
+                    t,
+                    &Vector3::new(x.x, x.y, 0.0),
+                    y,
+                );
+            }
+        }
+    }
+    for r in &mut c.rows {
+        r.tol = 1e-12;
+    }
+    c.finish();
+}
+
+/// A `[[closures]]` entry and the passive joints' start positions as the shipped scenario file
+/// states them, read with the `toml` crate (not the program's reader).
+struct ShippedClosure {
+    parent: String,
+    parent_xyz: Vector3<f64>,
+    child: String,
+    child_xyz: Vector3<f64>,
+    q0: Vec<(String, f64)>,
+}
+
+fn shipped_closure(file: &str) -> ShippedClosure {
+    let t: toml::Table = toml::from_str(&std::fs::read_to_string(robots().join(file)).unwrap())
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    let c = &t["closures"].as_array().unwrap()[0];
+    let xyz = |k: &str| {
+        let a = c[k].as_array().unwrap();
+        Vector3::new(
+            a[0].as_float().unwrap(),
+            a[1].as_float().unwrap(),
+            a[2].as_float().unwrap(),
+        )
+    };
+    let q0 = t["joints"]
+        .as_table()
+        .unwrap()
+        .iter()
+        .filter_map(|(n, j)| Some((n.clone(), j.get("q0")?.as_float()?)))
+        .collect();
+    assert_eq!(c["type"].as_str(), Some("revolute"));
+    let axis = c["axis"].as_array().unwrap();
+    assert_eq!(axis[2].as_float(), Some(1.0));
+    ShippedClosure {
+        parent: c["parent"].as_str().unwrap().to_string(),
+        parent_xyz: xyz("parent_xyz"),
+        child: c["child"].as_str().unwrap().to_string(),
+        child_xyz: xyz("child_xyz"),
+        q0,
+    }
+}
+
+/// The closed forms against the URDFs and the shipped scenario files, before any simulation:
+/// * the constants of this file are the URDFs' masses, CoMs and inertias (z);
+/// * at the closed-form joint positions, the model's forward kinematics puts every link frame
+///   where the planar motion says (origin and angle about Z, all axes along Z), and closes the
+///   loop: the closure frame's origin on the parent and on the child coincide;
+/// * the scenario files' start positions `q0` are the closed form's at t = 0.
+///
+/// Tolerances: the forward kinematics of lengths ≤ 1.3 m composes a few rotations (rounding
+/// ~1e-16 m each): 1e-13; the URDFs' numbers are parsed from the same decimal text: exact to
+/// the last bit, 1e-15 allows a product with an identity rotation.
+#[test]
+fn closed_form_poses_close_the_loops_in_the_urdfs() {
+    type States = Vec<(&'static str, (f64, f64, f64))>;
+    struct Mech {
+        urdf: &'static str,
+        toml: &'static str,
+        links: Vec<(&'static str, Body2)>,
+        states: Box<dyn Fn(f64) -> (States, Vec<Motion2>)>,
+    }
+    let mechs = [
+        Mech {
+            urdf: "slider_crank.urdf",
+            toml: "slider_crank.toml",
+            links: vec![("crank", SC_CRANK), ("rod", SC_ROD), ("piston", SC_PISTON)],
+            states: Box::new(|t| {
+                let k = sc_kinematics(sc_spin_up(t));
+                (sc_states(&k).to_vec(), sc_motions(&k).to_vec())
+            }),
+        },
+        Mech {
+            urdf: "four_bar.urdf",
+            toml: "four_bar.toml",
+            links: vec![
+                ("crank", FB_CRANK),
+                ("coupler", FB_COUPLER),
+                ("rocker", FB_ROCKER),
+            ],
+            states: Box::new(|t| {
+                let k = fb_kinematics(fb_spin_up(t));
+                (fb_states(&k).to_vec(), fb_motions(&k).to_vec())
+            }),
+        },
+        Mech {
+            urdf: "parallelogram_arm.urdf",
+            toml: "parallelogram_arm.toml",
+            links: vec![
+                ("upper_arm", PA_UPPER),
+                ("forearm", PA_FOREARM),
+                ("tool", PA_TOOL),
+                ("drive_lever", PA_LEVER),
+                ("rod", PA_ROD),
+            ],
+            states: Box::new(|t| {
+                let (th1, psi) = (pa_shoulder(t), pa_drive_moving(t));
+                (pa_states(th1, psi).to_vec(), pa_motions(th1, psi).to_vec())
+            }),
+        },
+    ];
+    for m in &mechs {
+        let model = Model::from_urdf_file(robots().join(m.urdf)).unwrap();
+        for (name, b) in &m.links {
+            let l = &model.links[model.link_index(name).unwrap()];
+            assert_eq!(l.mass, b.m, "{}: {name} mass", m.urdf);
+            assert!(
+                (l.com - Vector3::new(b.c[0], b.c[1], l.com.z)).norm() < 1e-15,
+                "{}: {name} CoM {:?}",
+                m.urdf,
+                l.com
+            );
+            assert!(
+                (l.inertia[(2, 2)] - b.izz).abs() < 1e-15,
+                "{}: {name} izz {}",
+                m.urdf,
+                l.inertia[(2, 2)]
+            );
+        }
+        let shipped = shipped_closure(m.toml);
+        let (p, ch) = (
+            model.link_index(&shipped.parent).unwrap(),
+            model.link_index(&shipped.child).unwrap(),
+        );
+        for t in samples(61, 0.0, 1.5) {
+            let (states, motions) = (m.states)(t);
+            let poses = model.forward_kinematics(&q_of(&model, &states, 0));
+            for ((name, _), mo) in m.links.iter().zip(&motions) {
+                let pose = poses[model.link_index(name).unwrap()];
+                let o = pose.translation.vector;
+                let z = pose.rotation * Vector3::z();
+                let x = pose.rotation * Vector3::x();
+                assert!(
+                    (v2(o.x, o.y) - mo.o).norm() < 1e-13
+                        && (z - Vector3::z()).norm() < 1e-13
+                        && wrap(x.y.atan2(x.x) - mo.th).abs() < 1e-13,
+                    "{} at t = {t}: {name}'s frame at {o:?} turned {}, the closed form's at {:?} turned {}",
+                    m.urdf,
+                    x.y.atan2(x.x),
+                    mo.o,
+                    mo.th
+                );
+            }
+            let gap = (poses[p] * nalgebra::Point3::from(shipped.parent_xyz))
+                - (poses[ch] * nalgebra::Point3::from(shipped.child_xyz));
+            assert!(
+                gap.norm() < 1e-13,
+                "{} at t = {t}: the closure frames are {:?} apart",
+                m.toml,
+                gap
+            );
+        }
+        // The files give q0 to 16 significant digits: within 1e-15 of the closed form's start.
+        let (states, _) = (m.states)(0.0);
+        for (name, q0) in &shipped.q0 {
+            let want = states.iter().find(|s| s.0 == name).unwrap().1.0;
+            assert!(
+                (q0 - want).abs() < 1e-14,
+                "{}: {name} q0 = {q0}, the closed form's start {want}",
+                m.toml
+            );
+        }
+    }
+}
+
+/// The twists of [`link_motions`] and the rates of [`energy_rates`] against central differences
+/// (h = 1e-5) of the model's forward kinematics and of [`energies`], along an arbitrary smooth
+/// path of every joint (the tree only: no loop needed), for a tree with continuous, prismatic and
+/// (parallelogram arm) fixed joints. Second-order differences: truncation h² × the third
+/// derivative, ~1e-10 × 10³ here, rounding ε / h ≈ 1e-11: bound 1e-6 of each scale.
+#[test]
+fn closed_form_link_motions_are_the_derivatives_of_the_poses() {
+    for urdf in [
+        "slider_crank.urdf",
+        "four_bar.urdf",
+        "parallelogram_arm.urdf",
+        "double_pendulum.urdf",
+        "cart_pendulum.urdf",
+    ] {
+        let model = Model::from_urdf_file(robots().join(urdf)).unwrap();
+        let g = Vector3::new(0.0, -G, 0.0);
+        let path = |t: f64| {
+            let n = model.joints.len();
+            let mut s = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            for j in 0..n {
+                let (w, a, p) = (1.3 + 0.7 * j as f64, 0.4 + 0.1 * j as f64, 0.3 * j as f64);
+                s.0[j] = a * (w * t + p).sin() + 0.05 * j as f64;
+                s.1[j] = a * w * (w * t + p).cos();
+                s.2[j] = -a * w * w * (w * t + p).sin();
+            }
+            s
+        };
+        let at = |t: f64| {
+            let (q, qd, qdd) = path(t);
+            link_motions(&model, &q, &qd, &qdd)
+        };
+        let h = 1e-5;
+        let mut c = Compare::new(&format!("{urdf}: link motions vs differences"));
+        for t in samples(21, 0.0, 2.0) {
+            let (m, mp, mm) = (at(t), at(t + h), at(t - h));
+            for i in 1..model.links.len() {
+                let name = &model.links[i].name;
+                let dp =
+                    (mp[i].pose.translation.vector - mm[i].pose.translation.vector) / (2.0 * h);
+                let dr =
+                    (mp[i].pose.rotation * mm[i].pose.rotation.inverse()).scaled_axis() / (2.0 * h);
+                let dv = (mp[i].v - mm[i].v) / (2.0 * h);
+                let dw = (mp[i].w - mm[i].w) / (2.0 * h);
+                c.add(&format!("{name} v"), t, (m[i].v - dp).norm(), m[i].v.norm());
+                c.add(
+                    &format!("{name} omega"),
+                    t,
+                    (m[i].w - dr).norm(),
+                    m[i].w.norm(),
+                );
+                c.add(&format!("{name} a"), t, (m[i].a - dv).norm(), m[i].a.norm());
+                c.add(
+                    &format!("{name} alpha"),
+                    t,
+                    (m[i].dw - dw).norm(),
+                    m[i].dw.norm(),
+                );
+            }
+            let (dt, dv) = energy_rates(&model, &m, &g);
+            let ((tp, vp), (tm, vm)) = (energies(&model, &mp, &g), energies(&model, &mm, &g));
+            c.scalar("dT/dt", t, (tp - tm) / (2.0 * h), dt);
+            c.scalar("dV/dt", t, (vp - vm) / (2.0 * h), dv);
+        }
+        for r in &mut c.rows {
+            r.tol = 1e-6;
+        }
+        c.finish();
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The simulator against the closed forms.
+
+fn check_slider_crank(run: &Run, law: fn(f64) -> (f64, f64, f64), what: &str) {
+    let mut c = Compare::new(what);
+    let (crank, rod, slider) = (
+        run.joint("crank_joint"),
+        run.joint("rod_joint"),
+        run.joint("slider_joint"),
+    );
+    let pin = run.closure("wrist_pin");
+    let tau = "crank_joint torque z";
+    for s in &run.steps {
+        let k = sc_kinematics(law(s.t));
+        let l = sc_loads(&k);
+        check_states(&mut c, run, s, &sc_states(&k));
+        check_pin(
+            &mut c,
+            "crank_joint",
+            s.t,
+            &s.wrenches[crank],
+            l.f01,
+            Some(l.tau),
+            tau,
+        );
+        check_pin(&mut c, "rod_joint", s.t, &s.wrenches[rod], l.f12, None, tau);
+        check_pin(
+            &mut c,
+            "wrist_pin (closure)",
+            s.t,
+            &s.closures[pin],
+            l.f23,
+            None,
+            tau,
+        );
+        // The slider: the wall's normal force and moment; along X (its axis) it carries the
+        // passive joint's actuation, nothing.
+        let w = &s.wrenches[slider];
+        c.planar("slider_joint in-plane force", s.t, &w.force_world, l.f03);
+        c.scalar("slider_joint torque z", s.t, w.torque_world.z, l.m03);
+        c.zero(
+            "slider_joint actuation (passive)",
+            s.t,
+            w.actuation,
+            "slider_joint in-plane force",
+        );
+        check_common(&mut c, run, s, &["crank_joint"], &[("wrist_pin", "piston")]);
+    }
+    c.finish();
+}
+
+#[test]
+fn slider_crank_against_the_planar_closed_form() {
+    let run = run_file("slider_crank.toml");
+    assert_eq!(run.steps.len(), 1001);
+    check_mobility(
+        &run,
+        3,
+        &["crank_joint", "rod_joint", "slider_joint", "wrist_pin"],
+    );
+    check_slider_crank(&run, sc_constant, "slider_crank.toml");
+}
+
+/// The same slider-crank spinning up, θ = 10 t + 3 t²: the crank's angular acceleration enters
+/// every load.
+#[test]
+fn slider_crank_spinning_up() {
+    let text = std::fs::read_to_string(robots().join("slider_crank.toml")).unwrap();
+    let text = replaced(&text, "motion = \"10*t\"", "motion = \"10*t + 3*t^2\"");
+    check_slider_crank(&run_text(&text), sc_spin_up, "slider-crank spinning up");
+}
+
+fn replaced(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from:?} is not in the text");
+    text.replace(from, to)
+}
+
+fn check_four_bar(run: &Run, law: fn(f64) -> (f64, f64, f64), what: &str) {
+    let mut c = Compare::new(what);
+    let (crank, coupler, rocker) = (
+        run.joint("crank_joint"),
+        run.joint("coupler_joint"),
+        run.joint("rocker_joint"),
+    );
+    let pin = run.closure("coupler_rocker");
+    let tau = "crank_joint torque z";
+    for s in &run.steps {
+        let k = fb_kinematics(law(s.t));
+        let l = fb_loads(&k);
+        check_states(&mut c, run, s, &fb_states(&k));
+        check_pin(
+            &mut c,
+            "crank_joint",
+            s.t,
+            &s.wrenches[crank],
+            l.f01,
+            Some(l.tau),
+            tau,
+        );
+        check_pin(
+            &mut c,
+            "coupler_joint",
+            s.t,
+            &s.wrenches[coupler],
+            l.f12,
+            None,
+            tau,
+        );
+        check_pin(
+            &mut c,
+            "coupler_rocker (closure)",
+            s.t,
+            &s.closures[pin],
+            l.f23,
+            None,
+            tau,
+        );
+        check_pin(
+            &mut c,
+            "rocker_joint",
+            s.t,
+            &s.wrenches[rocker],
+            l.f03,
+            None,
+            tau,
+        );
+        check_common(
+            &mut c,
+            run,
+            s,
+            &["crank_joint"],
+            &[("coupler_rocker", "rocker")],
+        );
+    }
+    c.finish();
+}
+
+const FOUR_BAR_LOOP: [&str; 4] = [
+    "crank_joint",
+    "coupler_joint",
+    "rocker_joint",
+    "coupler_rocker",
+];
+
+#[test]
+fn four_bar_against_the_matrix_method() {
+    let run = run_file("four_bar.toml");
+    assert_eq!(run.steps.len(), 1001);
+    check_mobility(&run, 3, &FOUR_BAR_LOOP);
+    check_four_bar(&run, fb_constant, "four_bar.toml");
+}
+
+/// The determinate part does not depend on the choice of joints: with a spherical closure
+/// instead of the revolute (one redundancy left, the pin's z-force against the joints' moments),
+/// the input torque and the in-plane pin forces are the same closed form. Spinning up, so the
+/// crank's acceleration enters too.
+#[test]
+fn four_bar_with_a_spherical_closure_has_the_same_determinate_loads() {
+    let text = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let text = replaced(&text, "type = \"revolute\"", "type = \"spherical\"");
+    let text = replaced(&text, "axis = [0.0, 0.0, 1.0]\n", "");
+    let text = replaced(&text, "motion = \"2*PI*t\"", "motion = \"2*PI*t + 2*t^2\"");
+    let run = run_text(&text);
+    check_mobility(&run, 1, &FOUR_BAR_LOOP);
+    check_four_bar(&run, fb_spin_up, "four-bar, spherical closure, spinning up");
+}
+
+fn check_parallelogram(run: &Run, psi_law: fn(f64) -> (f64, f64, f64), what: &str) {
+    let mut c = Compare::new(what);
+    let j = |n| run.joint(n);
+    let (shoulder, elbow, drive, rod, weld) = (
+        j("shoulder"),
+        j("elbow"),
+        j("elbow_drive"),
+        j("rod_joint"),
+        j("tool_joint"),
+    );
+    let (pin, tool) = (run.closure("rod_pin"), run.link("tool"));
+    let tau = "shoulder torque z";
+    for s in &run.steps {
+        let (th1, psi) = (pa_shoulder(s.t), psi_law(s.t));
+        let l = pa_loads(th1, psi);
+        check_states(&mut c, run, s, &pa_states(th1, psi));
+        let w = &s.wrenches;
+        check_pin(
+            &mut c,
+            "shoulder",
+            s.t,
+            &w[shoulder],
+            l.f_s,
+            Some(l.tau_s),
+            tau,
+        );
+        check_pin(
+            &mut c,
+            "elbow_drive",
+            s.t,
+            &w[drive],
+            l.f_d,
+            Some(l.tau_d),
+            tau,
+        );
+        check_pin(&mut c, "elbow", s.t, &w[elbow], l.f_e, None, tau);
+        check_pin(&mut c, "rod_joint", s.t, &w[rod], l.f_q, None, tau);
+        check_pin(
+            &mut c,
+            "rod_pin (closure)",
+            s.t,
+            &s.closures[pin],
+            l.f_p,
+            None,
+            tau,
+        );
+        c.planar(
+            "tool_joint in-plane force",
+            s.t,
+            &w[weld].force_world,
+            l.f_t,
+        );
+        c.scalar("tool_joint torque z", s.t, w[weld].torque_world.z, l.m_t);
+        // The rod's force along its line (tension positive, on the forearm towards the lever
+        // end Q: the rod's direction is θ1 from P back to Q reversed).
+        let u = v2(th1.0.cos(), th1.0.sin());
+        let f = s.closures[pin].force_world;
+        c.scalar(
+            "rod_pin force along the rod",
+            s.t,
+            -(f.x * u.x + f.y * u.y),
+            -l.f_p.dot(&u),
+        );
+        // The tool keeps the drive lever's angle ψ: level (the identity) when ψ = 0.
+        let want = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), psi.0);
+        c.absolute(
+            "tool orientation (rad)",
+            s.t,
+            s.poses[tool].rotation.angle_to(&want),
+            TOOL_LEVEL_TOL,
+        );
+        check_common(
+            &mut c,
+            run,
+            s,
+            &["shoulder", "elbow_drive"],
+            &[("rod_pin", "forearm")],
+        );
+    }
+    c.finish();
+}
+
+const ARM_LOOP: [&str; 5] = ["shoulder", "elbow", "elbow_drive", "rod_joint", "rod_pin"];
+
+#[test]
+fn parallelogram_arm_keeps_the_tool_level() {
+    let run = run_file("parallelogram_arm.toml");
+    assert_eq!(run.steps.len(), 1001);
+    check_mobility(&run, 3, &ARM_LOOP);
+    check_parallelogram(&run, pa_held, "parallelogram_arm.toml");
+}
+
+/// The elbow drive moving too (ψ = 0.2 sin 2t): the tool turns with the lever, exactly, and both
+/// motors do work in the power balance.
+#[test]
+fn parallelogram_arm_with_a_moving_elbow_drive() {
+    let text = std::fs::read_to_string(robots().join("parallelogram_arm.toml")).unwrap();
+    let text = replaced(&text, "motion = \"0\"", "motion = \"0.2*sin(2*t)\"");
+    let run = run_text(&text);
+    check_mobility(&run, 3, &ARM_LOOP);
+    check_parallelogram(
+        &run,
+        pa_drive_moving,
+        "parallelogram arm, elbow drive moving",
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input.
+
+/// The text of a panic payload.
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "(non-text panic payload)".to_string()
+    }
+}
+
+/// Reads the scenario, builds the simulation and runs it: the first error's message, or None if
+/// all of it succeeds. (The faults of the declaration show when the file is read; those of the
+/// loop's assembly and mobility may show when the simulation is built: either is accepted.)
+fn outcome(text: &str) -> Option<String> {
+    let r = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
+        let f = parse(text).map_err(|e| e.to_string())?;
+        let mut sim = Simulation::new(Arc::new(f.model), f.scenario).map_err(|e| e.to_string())?;
+        sim.run(|_| Ok(())).map_err(|e| e.to_string())
+    }));
+    match r {
+        Ok(r) => r.err(),
+        Err(p) => panic!(
+            "panicked instead of returning an error: {}\n{text}",
+            panic_text(p.as_ref())
+        ),
+    }
+}
+
+fn error_of(text: &str) -> String {
+    outcome(text).unwrap_or_else(|| panic!("accepted a bad scenario:\n{text}"))
+}
+
+/// The message contains every one of `all` and at least one of `any` (if given).
+fn assert_names(msg: &str, all: &[&str], any: &[&str]) {
+    let lacking: Vec<_> = all.iter().filter(|w| !msg.contains(*w)).collect();
+    assert!(
+        lacking.is_empty(),
+        "the message\n    {msg}\nlacks {lacking:?}"
+    );
+    assert!(
+        any.is_empty() || any.iter().any(|w| msg.contains(w)),
+        "the message\n    {msg}\nnames none of {any:?}"
+    );
+    println!("ok: {msg}");
+}
+
+/// The slider-crank scenario, short, with `closures` for its [[closures]].
+fn slider_crank_with(closures: &str) -> String {
+    format!(
+        "robot = \"slider_crank.urdf\"\ndt = 1e-3\nduration = 0.01\ngravity = [0.0, -9.81, 0.0]\n\
+         [joints.crank_joint]\nmotion = \"10*t\"\n\
+         [joints.rod_joint]\npassive = true\n\
+         [joints.slider_joint]\npassive = true\nq0 = 0.25\n{closures}"
+    )
+}
+
+const WRIST_PIN: &str = "[[closures]]\nname = \"wrist_pin\"\ntype = \"revolute\"\n\
+    parent = \"rod\"\nparent_xyz = [0.2, 0.0, 0.0]\nchild = \"piston\"\n\
+    axis = [0.0, 0.0, 1.0]\n";
+
+fn wrist_pin_with(from: &str, to: &str) -> String {
+    slider_crank_with(&replaced(WRIST_PIN, from, to))
+}
+
+/// The four-bar scenario, short, with `joints` for its [joints] and its closure.
+fn four_bar_with(joints: &str, closure: &str) -> String {
+    format!(
+        "robot = \"four_bar.urdf\"\ndt = 1e-3\nduration = 0.01\ngravity = [0.0, -9.81, 0.0]\n\
+         {joints}{closure}"
+    )
+}
+
+const FB_JOINTS: &str = "[joints.crank_joint]\nmotion = \"2*PI*t\"\n\
+    [joints.coupler_joint]\npassive = true\nq0 = 1.048228227344990\n\
+    [joints.rocker_joint]\npassive = true\nq0 = 1.814192416271976\n";
+
+const FB_PIN: &str = "[[closures]]\nname = \"coupler_rocker\"\ntype = \"revolute\"\n\
+    parent = \"coupler\"\nparent_xyz = [0.28, 0.0, 0.01]\nchild = \"rocker\"\n\
+    child_xyz = [0.25, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\n";
+
+/// The templates the bad cases alter run as they are.
+#[test]
+fn bad_input_templates_run() {
+    assert_eq!(outcome(&slider_crank_with(WRIST_PIN)), None);
+    assert_eq!(outcome(&four_bar_with(FB_JOINTS, FB_PIN)), None);
+}
+
+#[test]
+fn bad_closure_unknown_link() {
+    let msg = error_of(&wrist_pin_with("parent = \"rod\"", "parent = \"conrod\""));
+    assert_names(&msg, &["wrist_pin", "parent", "conrod"], &[]);
+}
+
+#[test]
+fn bad_closure_between_a_link_and_itself() {
+    let msg = error_of(&wrist_pin_with("child = \"piston\"", "child = \"rod\""));
+    assert_names(&msg, &["wrist_pin", "rod"], &["child", "parent"]);
+}
+
+#[test]
+fn bad_closure_between_links_a_tree_joint_joins() {
+    let msg = error_of(&wrist_pin_with(
+        "parent = \"rod\"\nparent_xyz = [0.2, 0.0, 0.0]\nchild = \"piston\"",
+        "parent = \"crank\"\nparent_xyz = [0.05, 0.0, 0.02]\nchild = \"rod\"",
+    ));
+    assert_names(&msg, &["wrist_pin"], &["rod_joint", "child", "parent"]);
+}
+
+#[test]
+fn bad_closure_zero_axis() {
+    let msg = error_of(&wrist_pin_with(
+        "axis = [0.0, 0.0, 1.0]",
+        "axis = [0.0, 0.0, 0.0]",
+    ));
+    assert_names(&msg, &["wrist_pin", "axis"], &[]);
+}
+
+#[test]
+fn bad_closure_non_finite_axis() {
+    for bad in ["[nan, 0.0, 1.0]", "[0.0, inf, 1.0]"] {
+        let msg = error_of(&wrist_pin_with(
+            "axis = [0.0, 0.0, 1.0]",
+            &format!("axis = {bad}"),
+        ));
+        assert_names(&msg, &["wrist_pin", "axis"], &[]);
+    }
+}
+
+#[test]
+fn bad_closure_missing_axis() {
+    let msg = error_of(&wrist_pin_with("axis = [0.0, 0.0, 1.0]\n", ""));
+    assert_names(&msg, &["wrist_pin", "axis"], &[]);
+}
+
+#[test]
+fn bad_closure_unknown_type() {
+    let msg = error_of(&wrist_pin_with("type = \"revolute\"", "type = \"helical\""));
+    assert_names(&msg, &["wrist_pin", "type", "helical"], &[]);
+}
+
+#[test]
+fn bad_closure_universal_axes_not_perpendicular() {
+    let msg = error_of(&wrist_pin_with(
+        "type = \"revolute\"",
+        "type = \"universal\"\naxis2 = [0.0, 0.6, 0.8]",
+    ));
+    assert_names(&msg, &["wrist_pin", "axis2"], &[]);
+}
+
+#[test]
+fn bad_closure_name_of_a_joint_or_twice() {
+    let msg = error_of(&wrist_pin_with(
+        "name = \"wrist_pin\"",
+        "name = \"rod_joint\"",
+    ));
+    assert_names(&msg, &["rod_joint"], &["name", "unique", "already"]);
+    let twice = WRIST_PIN.to_string() + WRIST_PIN;
+    let msg = error_of(&slider_crank_with(&twice));
+    assert_names(
+        &msg,
+        &["wrist_pin"],
+        &["name", "unique", "twice", "already"],
+    );
+}
+
+/// A coupler of 0.03 m between the crank pin and a rocker of 0.25 m whose pivots are 0.2 m apart
+/// at θ2 = 0: the two circles nest (0.25 − 0.03 > 0.2), the loop cannot close (by 0.02 m at
+/// best).
+#[test]
+fn bad_closure_loop_that_cannot_assemble() {
+    let pin = replaced(
+        FB_PIN,
+        "parent_xyz = [0.28, 0.0, 0.01]",
+        "parent_xyz = [0.03, 0.0, 0.01]",
+    );
+    let msg = error_of(&four_bar_with(FB_JOINTS, &pin));
+    assert_names(&msg, &["coupler_rocker", "assemble"], &[]);
+    // It gives the residual: a number beyond the file's own (a decimal fraction or exponent).
+    let decimal = |w: &[u8]| w[0].is_ascii_digit() && w[1] == b'.' && w[2].is_ascii_digit();
+    let exponent = |w: &[u8]| w[0].is_ascii_digit() && w[1] == b'e' && w[2] == b'-';
+    let has_number = msg.as_bytes().windows(3).any(|w| decimal(w) || exponent(w));
+    assert!(has_number, "no residual in: {msg}");
+}
+
+/// The crank and the rocker both prescribed: one degree of freedom, two drivers.
+#[test]
+fn bad_closure_loop_with_too_many_drivers() {
+    let joints = replaced(
+        FB_JOINTS,
+        "[joints.rocker_joint]\npassive = true\nq0 = 1.814192416271976\n",
+        "[joints.rocker_joint]\nmotion = \"1.814192416271976\"\n",
+    );
+    let msg = error_of(&four_bar_with(&joints, FB_PIN));
+    assert_names(&msg, &["crank_joint", "rocker_joint"], &[]);
+}
+
+/// No driver on the loop: it would move freely.
+#[test]
+fn bad_closure_loop_without_a_driver() {
+    let joints = replaced(
+        FB_JOINTS,
+        "[joints.crank_joint]\nmotion = \"2*PI*t\"\n",
+        "[joints.crank_joint]\npassive = true\n",
+    );
+    let msg = error_of(&four_bar_with(&joints, FB_PIN));
+    let names_all = ["crank_joint", "coupler_joint", "rocker_joint"]
+        .iter()
+        .all(|j| msg.contains(j));
+    assert!(
+        msg.contains("free") || msg.contains("supported") || names_all,
+        "the message\n    {msg}\nsays neither that the loop moves freely nor names its free joints"
+    );
+    println!("ok: {msg}");
 }

@@ -11,6 +11,7 @@ mod bad_input;
 mod bad_scenarios;
 mod cli_behaviour;
 mod cli_help;
+mod closed_chains;
 mod corpus;
 mod doc_commands;
 mod first_use;

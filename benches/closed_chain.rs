@@ -1,0 +1,43 @@
+//! Per-step cost of a driven closed chain against the same tree without its closures, in one
+//! run: each example of `robots/` as given (the loop solve, the closure wrenches and the second
+//! Newton–Euler pass), and the same URDF with the closures removed and the loop's passive joints
+//! prescribed instead (a smooth law each), which is the tree's own cost. The goal is a
+//! ratio of at most 2.
+
+mod common;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kinetostat::drive::motion::TimeFunction;
+use kinetostat::drive::scenario::Drive;
+use std::time::Duration;
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("closed_chain");
+    g.measurement_time(Duration::from_secs(4));
+    for file in [
+        "four_bar.toml",
+        "slider_crank.toml",
+        "parallelogram_arm.toml",
+    ] {
+        let (model, closed) = common::robot_scenario(file);
+        let mut tree = closed.clone();
+        tree.closures.clear();
+        for d in tree.drives.iter_mut() {
+            if let Drive::Effort { q0, .. } = d {
+                let law = format!("{q0} + 0.1*sin(t)");
+                *d = Drive::Prescribed(TimeFunction::parse(&law, "bench").unwrap());
+            }
+        }
+        let name = file.trim_end_matches(".toml");
+        g.bench_function(format!("{name}/closed"), |b| {
+            b.iter_custom(|n| common::time_steps(&model, &closed, n, |_| {}))
+        });
+        g.bench_function(format!("{name}/tree"), |b| {
+            b.iter_custom(|n| common::time_steps(&model, &tree, n, |_| {}))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
