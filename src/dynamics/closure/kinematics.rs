@@ -104,23 +104,27 @@ impl Frames {
         }
     }
 
-    /// A row's residual φ.
-    pub(super) fn residual(&self, c: &Closure, row: Row) -> f64 {
-        match row {
-            Row::Force(d) => {
-                (self.a.rotation * d).dot(&(self.b.translation.vector - self.a.translation.vector))
+    /// Every row's residual φ, in row order, into `out` (the frames' rotations and the
+    /// closure's axes turned once for all its rows).
+    pub(super) fn residuals(&self, c: &Closure, rows: &[Row], out: &mut [f64]) {
+        let ra = self.a.rotation.to_rotation_matrix();
+        let rb = self.b.rotation.to_rotation_matrix();
+        let dp = self.b.translation.vector - self.a.translation.vector;
+        let turned = match c.kind {
+            ClosureKind::Revolute => (ra * c.axis).cross(&(rb * c.axis)),
+            ClosureKind::Prismatic | ClosureKind::Fixed => {
+                let rel: UnitQuaternion<f64> = self.a.rotation.inverse() * self.b.rotation;
+                rel.scaled_axis()
             }
-            Row::Moment(e) => match c.kind {
-                ClosureKind::Revolute => {
-                    let (aa, ab) = (self.a.rotation * c.axis, self.b.rotation * c.axis);
-                    (self.a.rotation * e).dot(&aa.cross(&ab))
-                }
-                _ => {
-                    let rel: UnitQuaternion<f64> = self.a.rotation.inverse() * self.b.rotation;
-                    e.dot(&rel.scaled_axis())
-                }
-            },
-            Row::UniversalMoment => (self.a.rotation * c.axis).dot(&(self.b.rotation * c.axis2)),
+            _ => Vector3::zeros(),
+        };
+        for (o, &row) in out.iter_mut().zip(rows) {
+            *o = match row {
+                Row::Force(d) => (ra * d).dot(&dp),
+                Row::Moment(e) if c.kind == ClosureKind::Revolute => (ra * e).dot(&turned),
+                Row::Moment(e) => e.dot(&turned),
+                Row::UniversalMoment => (ra * c.axis).dot(&(rb * c.axis2)),
+            };
         }
     }
 }

@@ -84,8 +84,8 @@ impl Loops {
         loads: &mut Vec<AppliedLoad>,
         closures: &mut Vec<JointWrench>,
     ) -> Result<()> {
-        let svd = self
-            .svd
+        let factor = self
+            .factor
             .as_ref()
             .expect("the rates are solved before the loads");
         let mut b = DVector::zeros(self.dependent.len());
@@ -93,18 +93,12 @@ impl Loops {
             let acting = self.effort(j, t)? - model.joints[j].damping * qd[j];
             b[i] = tree[j].actuation - acting;
         }
-        // G_d = U Σ Vᵀ, so G_dᵀ λ = V Σ Uᵀ λ = b has the minimum-norm solution U Σ⁻¹ Vᵀ b.
-        let (Some(u), Some(v_t)) = (&svd.u, &svd.v_t) else {
+        let Some(lambda) = factor.min_norm(&b) else {
             return Err(Error::scenario(
                 "closures",
-                "the loop Jacobian's SVD has no factors",
+                "the closure wrenches' solve failed",
             ));
         };
-        let mut y = v_t * &b;
-        for (i, s) in svd.singular_values.iter().enumerate() {
-            y[i] /= s;
-        }
-        let lambda = u * y;
         if lambda.iter().any(|x| !x.is_finite()) {
             return Err(Error::Diverged {
                 step: 0,

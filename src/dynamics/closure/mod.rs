@@ -90,12 +90,19 @@ pub(crate) struct Loops {
     pub(crate) qdd: Vec<f64>,
     /// The dependent joints' positions at the next instant.
     pub(crate) q_next: Vec<f64>,
+    /// The dependent joints' accelerations at the previous instant (the predictor's jerk).
+    pub(crate) qdd_prev: Vec<f64>,
     /// The largest |φ| after the last position solve (for the next instant).
     pub(crate) residual: f64,
     /// The largest |φ| at the current instant.
     pub(crate) residual_now: f64,
-    /// G_d at the current instant, and its thin SVD.
-    svd: Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+    /// G_d at the current instant, as its thin QR factors (Q: m × n_d, R: n_d × n_d).
+    factor: Option<Factor>,
+    /// Work space: link poses of the Newton iterations, link motions of the rates, and the
+    /// joints' positions, velocities and accelerations of the step's solve.
+    poses: Vec<Isometry3<f64>>,
+    motions: Vec<crate::dynamics::wrench::LinkMotion>,
+    pub(crate) work: (Vec<f64>, Vec<f64>, Vec<f64>),
 }
 
 fn names(model: &Model, js: &[usize]) -> String {
@@ -103,6 +110,52 @@ fn names(model: &Model, js: &[usize]) -> String {
         .map(|&j| format!("\"{}\"", model.joints[j].name))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// G_d = Q R (thin QR): least squares in the dependent rates, and the minimum-norm closure
+/// wrenches, from one factorisation. Where G_d has full column rank (the loops fix every
+/// passive joint), both are exact for consistent rows.
+pub(super) struct Factor {
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+}
+
+impl Factor {
+    fn new(gd: DMatrix<f64>) -> Factor {
+        let qr = gd.qr();
+        Factor {
+            q: qr.q(),
+            r: qr.r(),
+        }
+    }
+
+    /// The ratio of R's smallest to its largest diagonal entry (0 where G_d loses rank).
+    fn conditioning(&self) -> f64 {
+        let d = self.r.diagonal().map(f64::abs);
+        if d.is_empty() {
+            return 1.0;
+        }
+        d.min() / d.max().max(1e-300)
+    }
+
+    /// The x minimising |G_d x − rhs|.
+    fn least_squares(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        self.r.solve_upper_triangular(&self.q.tr_mul(rhs))
+    }
+
+    /// The minimum-norm λ with G_dᵀ λ = b: λ = Q R⁻ᵀ b.
+    pub(super) fn min_norm(&self, b: &DVector<f64>) -> Option<DVector<f64>> {
+        self.r.tr_solve_upper_triangular(b).map(|y| &self.q * y)
+    }
+}
+
+/// Link poses at `q` into `out` (the model's forward kinematics without allocating).
+fn poses_into(model: &Model, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
+    out.clear();
+    out.resize(model.links.len(), Isometry3::identity());
+    for (j, joint) in model.joints.iter().enumerate() {
+        out[joint.child] = out[joint.parent] * joint.child_in_parent(q[j]);
+    }
 }
 
 impl Loops {
@@ -162,11 +215,15 @@ impl Loops {
             qd: vec![0.0; nj],
             qdd: vec![0.0; nj],
             q_next: vec![0.0; nj],
+            qdd_prev: vec![0.0; nj],
             residual: 0.0,
             residual_now: 0.0,
-            svd: None,
+            factor: None,
+            poses: Vec::new(),
+            motions: Vec::new(),
+            work: Default::default(),
         };
-        let (res, iters) = loops.solve_positions(model, q);
+        let (res, iters) = loops.solve_positions(model, q, false);
         if res.is_nan() || res > POSITION_TOLERANCE {
             return Err(Error::scenario(
                 format!(
@@ -195,11 +252,9 @@ impl Loops {
     fn residuals(&self, poses: &[Isometry3<f64>], out: &mut DVector<f64>) {
         let mut k = 0;
         for (c, rows) in self.closures.iter().zip(&self.rows) {
-            let f = Frames::at(c, poses);
-            for &row in rows {
-                out[k] = f.residual(c, row);
-                k += 1;
-            }
+            let n = rows.len();
+            Frames::at(c, poses).residuals(c, rows, &mut out.as_mut_slice()[k..k + n]);
+            k += n;
         }
     }
 
@@ -210,13 +265,17 @@ impl Loops {
         for (c, rows) in self.closures.iter().zip(&self.rows) {
             let f = Frames::at(c, poses);
             let p = f.p();
+            // A closure has at most six rows: their world directions, once per closure.
+            let mut dirs = [Vector3::zeros(); 6];
+            for (d, &row) in dirs.iter_mut().zip(rows) {
+                *d = f.direction(c, row);
+            }
             for (col, &j) in joints.iter().enumerate() {
                 let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
                 for (i, &row) in rows.iter().enumerate() {
-                    let d = f.direction(c, row);
                     g[(k + i, col)] = match row {
-                        Row::Force(_) => d.dot(&v),
-                        _ => d.dot(&w),
+                        Row::Force(_) => dirs[i].dot(&v),
+                        _ => dirs[i].dot(&w),
                     };
                 }
             }
@@ -226,46 +285,75 @@ impl Loops {
     }
 
     /// Newton on φ = 0 in the dependent coordinates of `q`; the largest |φ| reached and the
-    /// iterations taken.
-    fn solve_positions(&self, model: &Model, q: &mut [f64]) -> (f64, usize) {
-        // Newton converges quadratically: it is taken on past the tolerance until the residual
-        // is at rounding (POLISHED) or stops falling, so that what the tolerance admits is not
-        // left in the positions; the previous iterate is kept if a step made things worse.
+    /// iterations taken. With `quasi`, the iterations start with the last instant's factored
+    /// G_d (an O(dt) older Jacobian: linear convergence at a rate of about dt times the loop's
+    /// angular speed) and refactor only where a step gains less than tenfold.
+    fn solve_positions(&mut self, model: &Model, q: &mut [f64], quasi: bool) -> (f64, usize) {
+        // Newton is taken on past the tolerance until the residual is at rounding (POLISHED)
+        // or stops falling, so that what the tolerance admits is not left in the positions;
+        // the previous iterate is kept if a step made things worse.
         const POLISHED: f64 = 1e-15;
         let mut phi = DVector::zeros(self.m);
         let mut prev: Option<(f64, Vec<f64>)> = None;
+        let mut poses = std::mem::take(&mut self.poses);
+        let mut fresh = !quasi || self.factor.is_none();
+        // A factor of this solve's own, once it refactors (the instant's factor in
+        // `self.factor` stays for the loads).
+        let mut own: Option<Factor> = None;
+        let mut outcome = (f64::INFINITY, MAX_NEWTON);
         for it in 0..=MAX_NEWTON {
-            let poses = model.forward_kinematics(q);
+            poses_into(model, q, &mut poses);
             self.residuals(&poses, &mut phi);
             let res = phi.amax();
             if !res.is_finite() {
-                return (f64::INFINITY, it);
+                outcome = (f64::INFINITY, it);
+                break;
             }
-            if let Some((p, saved)) = &prev
-                && *p <= POSITION_TOLERANCE
-                && res >= 0.5 * p
-            {
-                if res > *p {
-                    for &j in &self.dependent {
-                        q[j] = saved[j];
-                    }
-                    return (*p, it);
+            if let Some((p, saved)) = &prev {
+                if *p <= POSITION_TOLERANCE && res >= 0.5 * p {
+                    outcome = if res > *p {
+                        for &j in &self.dependent {
+                            q[j] = saved[j];
+                        }
+                        (*p, it)
+                    } else {
+                        (res, it)
+                    };
+                    break;
                 }
-                return (res, it);
+                // The old Jacobian converges too slowly here: refactor from now on.
+                if !fresh && res > 0.1 * p {
+                    fresh = true;
+                }
             }
             if res <= POLISHED || it == MAX_NEWTON {
-                return (res, it);
+                outcome = (res, it);
+                break;
             }
-            let g = self.jacobian(model, &poses, &self.dependent);
-            let Ok(step) = g.svd(true, true).solve(&phi, 1e-14) else {
-                return (res, it);
+            if fresh {
+                let g = self.jacobian(model, &poses, &self.dependent);
+                own = Some(Factor::new(g));
+            }
+            let factor = if fresh {
+                own.as_ref()
+            } else {
+                self.factor.as_ref()
             };
+            let Some(step) = factor.and_then(|f| f.least_squares(&phi)) else {
+                outcome = (res, it);
+                break;
+            };
+            if step.iter().any(|x| !x.is_finite()) {
+                outcome = (res, it);
+                break;
+            }
             prev = Some((res, q.to_vec()));
             for (i, &j) in self.dependent.iter().enumerate() {
                 q[j] -= step[i];
             }
         }
-        (prev.map_or(f64::INFINITY, |p| p.0), MAX_NEWTON)
+        self.poses = poses;
+        outcome
     }
 
     /// The ranks at the assembled start pose: the mobility, refusals, the redundancy.
@@ -366,33 +454,36 @@ impl Loops {
         qdd: &mut [f64],
         t: f64,
     ) -> Result<()> {
-        let gd = self.jacobian(model, poses, &self.dependent);
-        let svd = gd.svd(true, true);
-        let s = &svd.singular_values;
-        let (top, low) = (s.max(), s.min());
-        if low.is_nan() || low <= 1e-8 * top {
+        let nd = self.dependent.len();
+        let loop_joints: Vec<usize> = self
+            .dependent
+            .iter()
+            .chain(&self.drivers)
+            .copied()
+            .collect();
+        let g = self.jacobian(model, poses, &loop_joints);
+        let factor = Factor::new(g.columns(0, nd).into_owned());
+        let cond = factor.conditioning();
+        if cond.is_nan() || cond <= 1e-8 {
             return Err(Error::scenario(
                 "closures",
                 format!(
-                    "the mechanism reaches a singular pose at t = {t} s (a dead centre or toggle: the drivers lose control of the passive joints {}; smallest/largest singular value of the loop Jacobian {:.3e})",
+                    "the mechanism reaches a singular pose at t = {t} s (a dead centre or toggle: the drivers lose control of the passive joints {}; the loop Jacobian's conditioning is {cond:.3e})",
                     names(model, &self.dependent),
-                    low / top
                 ),
             ));
         }
-        let gp = self.jacobian(model, poses, &self.drivers);
-        let others: Vec<usize> = self.drivers.clone();
-        let vp = DVector::from_iterator(others.len(), others.iter().map(|&j| qd[j]));
-        let rhs = -(&gp * vp);
-        let vd = svd
-            .solve(&rhs, 0.0)
-            .map_err(|e| Error::scenario("closures", e))?;
+        let vp = DVector::from_iterator(self.drivers.len(), self.drivers.iter().map(|&j| qd[j]));
+        let rhs = -(g.columns(nd, self.drivers.len()) * vp);
+        let vd = factor
+            .least_squares(&rhs)
+            .ok_or_else(|| Error::scenario("closures", "the loop's rate solve failed"))?;
         for (i, &j) in self.dependent.iter().enumerate() {
             qd[j] = vd[i];
             qdd[j] = 0.0;
         }
         // γ: the rows' time derivative with the dependent accelerations at zero.
-        let mut motions = Vec::new();
+        let mut motions = std::mem::take(&mut self.motions);
         crate::dynamics::wrench::link_motions(model, poses, qd, qdd, &mut motions);
         let mut gamma = Vec::with_capacity(self.m);
         for (c, rows) in self.closures.iter().zip(&self.rows) {
@@ -408,10 +499,11 @@ impl Loops {
             }
             kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
         }
+        self.motions = motions;
         let rhs = -DVector::from_vec(gamma);
-        let ad = svd
-            .solve(&rhs, 0.0)
-            .map_err(|e| Error::scenario("closures", e))?;
+        let ad = factor
+            .least_squares(&rhs)
+            .ok_or_else(|| Error::scenario("closures", "the loop's acceleration solve failed"))?;
         for (i, &j) in self.dependent.iter().enumerate() {
             qdd[j] = ad[i];
         }
@@ -419,7 +511,7 @@ impl Loops {
             self.qd[j] = qd[j];
             self.qdd[j] = qdd[j];
         }
-        self.svd = Some(svd);
+        self.factor = Some(factor);
         Ok(())
     }
 
@@ -427,7 +519,7 @@ impl Loops {
     /// position there, the dependent ones' Taylor guesses), into `q_next`; an error naming the
     /// instant where Newton does not converge.
     pub(crate) fn advance_positions(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
-        let (res, iters) = self.solve_positions(model, q);
+        let (res, iters) = self.solve_positions(model, q, true);
         if res.is_nan() || res > POSITION_TOLERANCE {
             return Err(Error::scenario(
                 "closures",

@@ -21,8 +21,12 @@ impl Simulation {
         loops.residual_now = loops.residual;
         // Every other joint's rates at t_n: a prescribed joint's from its law, a free joint's
         // velocity from rapier (its acceleration does not enter the loops' relative motion).
-        let mut q = self.curr.q.clone();
-        let (mut qd, mut qdd) = (vec![0.0; nj], vec![0.0; nj]);
+        let (mut q, mut qd, mut qdd) = std::mem::take(&mut loops.work);
+        q.clone_from(&self.curr.q);
+        qd.clear();
+        qd.resize(nj, 0.0);
+        qdd.clear();
+        qdd.resize(nj, 0.0);
         {
             let mb = self
                 .multibody_joints
@@ -43,9 +47,17 @@ impl Simulation {
         }
         loops.rates(&self.model, &self.curr.poses, &mut qd, &mut qdd, t)?;
         // The positions at t_{n+1}: the drivers on their laws, the passive joints from their
-        // Taylor step; past the run's end (nothing reported) the Taylor step alone.
+        // Taylor step (the jerk from the last two accelerations: a guess within O(dt⁴) of the
+        // solution, which Newton then takes to rounding in a few iterations); past the run's
+        // end (nothing reported) the Taylor step alone.
         for &j in &loops.dependent {
-            q[j] += dt * qd[j] + 0.5 * dt * dt * qdd[j];
+            let jerk = if self.n > 0 {
+                (qdd[j] - loops.qdd_prev[j]) / dt
+            } else {
+                0.0
+            };
+            q[j] += dt * qd[j] + 0.5 * dt * dt * qdd[j] + dt * dt * dt / 6.0 * jerk;
+            loops.qdd_prev[j] = qdd[j];
         }
         if self.n < self.last {
             for &j in &loops.drivers {
@@ -59,6 +71,7 @@ impl Simulation {
                 loops.q_next[j] = q[j];
             }
         }
+        loops.work = (q, qd, qdd);
         Ok(())
     }
 }
