@@ -339,7 +339,16 @@ pub fn layout(spec: &LayoutSpec) -> Value {
             _ => None,
         }
     };
-    for &j in &moving {
+    // A loop's passive joint carries no effort by physics (its damping at most): no plot.
+    let on_loops = crate::drive::closure::on_loops(model, &spec.scenario.closures);
+    let passive_on_loop = |j: usize| {
+        on_loops[j]
+            && matches!(
+                spec.scenario.drives[j],
+                crate::drive::scenario::Drive::Effort { .. }
+            )
+    };
+    for &j in moving.iter().filter(|&&j| !passive_on_loop(j)) {
         let joint = &model.joints[j];
         let name = &joint.name;
         let id = format!("Plot!effort_{j}");
