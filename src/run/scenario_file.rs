@@ -69,6 +69,9 @@ struct JointSpec {
     passive: Option<bool>,
     q0: Option<f64>,
     v0: Option<f64>,
+    /// `false` switches off the joint's URDF `<mimic>` (one that only stands in for a loop a
+    /// closure now closes); the table then drives the joint as any other.
+    mimic: Option<bool>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -305,7 +308,7 @@ impl ScenarioFile {
         let options = LoadOptions {
             inertia: inertia.unwrap_or(from_file),
         };
-        let model = match robot {
+        let mut model = match robot {
             RobotSource::Files => {
                 let path = resolve(Path::new(&spec.robot));
                 Model::from_urdf_file_with(&path, &options)
@@ -314,6 +317,22 @@ impl ScenarioFile {
             RobotSource::Embedded(urdf, label) => Model::from_urdf_str_with(urdf, label, &options)?,
         };
         let ctx = |what: &str| format!("{name}: {what}");
+        for (jname, js) in spec.joints.iter().filter(|(_, js)| js.mimic.is_some()) {
+            let c = ctx(&format!("[joints.{jname}] mimic"));
+            let j = model.require_joint(jname, &c)?;
+            match (js.mimic, model.joints[j].mimic) {
+                (Some(false), Some(_)) => model.joints[j].mimic = None,
+                (Some(false), None) => {
+                    return Err(Error::scenario(c, "the joint has no <mimic> to switch off"));
+                }
+                _ => {
+                    return Err(Error::scenario(
+                        c,
+                        "only mimic = false is meaningful: it switches the joint's <mimic> off (a mimic joint follows its leader by default)",
+                    ));
+                }
+            }
+        }
         if spec.duration.is_nan() || spec.duration <= 0.0 {
             return Err(Error::scenario(
                 ctx("duration"),
@@ -385,7 +404,7 @@ impl ScenarioFile {
                 return Err(Error::scenario(
                     c,
                     format!(
-                        "mimics joint \"{}\" and follows it; drive the leader instead",
+                        "mimics joint \"{}\" and follows it; drive the leader instead, or switch the mimic off with mimic = false (where a [[closures]] entry closes the loop it stands in for)",
                         model.joints[m.leader].name
                     ),
                 ));

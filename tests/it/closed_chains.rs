@@ -2229,3 +2229,79 @@ fn bad_closure_loop_without_a_driver() {
     );
     println!("ok: {msg}");
 }
+
+/// A URDF whose `<mimic>` stands in for the loop (the four-bar's rocker made to mimic its
+/// crank, as a loop cut open and "closed" by a mimic would be): with the closure the scenario
+/// declares, keeping the mimic is refused with the key that switches it off; with
+/// `mimic = false` the run is the plain four-bar's: its crank torque is the same at every step,
+/// to rounding (the same mechanism, the same motion: 1e-12 N·m against a 1.8 N·m peak).
+#[test]
+fn a_mimic_standing_in_for_the_loop_is_switched_off() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-closure-mimic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = std::fs::read_to_string(robots().join("four_bar.urdf")).unwrap();
+    let at = urdf.find("<joint name=\"rocker_joint\"").unwrap();
+    let end = at + urdf[at..].find("</joint>").unwrap();
+    let mut mimicked = urdf.clone();
+    mimicked.insert_str(
+        end,
+        "<mimic joint=\"crank_joint\" multiplier=\"0.5\" offset=\"1.8\"/>\n",
+    );
+    std::fs::write(dir.join("four_bar.urdf"), mimicked).unwrap();
+    let plain = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let read = |text: &str| ScenarioFile::parse(text, "mimic.toml", Some(&dir), RobotSource::Files);
+    let err = match read(&plain) {
+        Ok(f) => Simulation::new(Arc::new(f.model), f.scenario)
+            .err()
+            .expect("a loop held by a closure and a mimic is refused")
+            .to_string(),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        err.contains("rocker_joint") && err.contains("mimic = false"),
+        "{err}"
+    );
+    let switched = plain.replace(
+        "[joints.rocker_joint]\n",
+        "[joints.rocker_joint]\nmimic = false\n",
+    );
+    assert_ne!(switched, plain);
+    let torques = |f: ScenarioFile| {
+        let model = Arc::new(f.model);
+        let crank = model.joint_index("crank_joint").unwrap();
+        let mut out = Vec::new();
+        let mut sim = Simulation::new(model, f.scenario).unwrap();
+        sim.run(|r| {
+            out.push(r.wrenches[crank].actuation);
+            Ok(())
+        })
+        .unwrap();
+        out
+    };
+    let a = torques(read(&switched).unwrap());
+    let b = torques(ScenarioFile::read(&robots().join("four_bar.toml")).unwrap());
+    assert_eq!(a.len(), b.len());
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-12,
+        "crank torque with the mimic switched off differs by {worst:e} N*m"
+    );
+    // mimic = false on a joint without one, and mimic = true, are refused by name.
+    let e = read(&switched.replace(
+        "[joints.crank_joint]\n",
+        "[joints.crank_joint]\nmimic = false\n",
+    ))
+    .err()
+    .expect("no <mimic> to switch off")
+    .to_string();
+    assert!(e.contains("crank_joint") && e.contains("no <mimic>"), "{e}");
+    let e = read(&switched.replace("mimic = false", "mimic = true"))
+        .err()
+        .expect("mimic = true is refused")
+        .to_string();
+    assert!(e.contains("only mimic = false"), "{e}");
+}

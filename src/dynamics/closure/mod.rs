@@ -177,7 +177,7 @@ impl Loops {
             if joint.mimic.is_some() {
                 return Err(Error::scenario(
                     at,
-                    "is a <mimic> follower; closures through mimic joints are not supported yet (switch the mimic off by driving the joint, or cut the loop elsewhere)",
+                    "is a <mimic> follower, and the loop's closure and the mimic would both hold it: where the mimic only stands in for the loop, switch it off with mimic = false in its [joints.NAME] table (then drive it or declare it passive); closures through mimic joints are not supported otherwise",
                 ));
             }
             if scenario.actuators[j].is_some() {
