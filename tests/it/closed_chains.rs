@@ -2295,13 +2295,11 @@ fn a_mimic_standing_in_for_the_loop_is_switched_off() {
         "[joints.crank_joint]\n",
         "[joints.crank_joint]\nmimic = false\n",
     ))
-    .err()
-    .expect("no <mimic> to switch off")
+    .expect_err("no <mimic> to switch off")
     .to_string();
     assert!(e.contains("crank_joint") && e.contains("no <mimic>"), "{e}");
     let e = read(&switched.replace("mimic = false", "mimic = true"))
-        .err()
-        .expect("mimic = true is refused")
+        .expect_err("mimic = true is refused")
         .to_string();
     assert!(e.contains("only mimic = false"), "{e}");
 }
