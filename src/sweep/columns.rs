@@ -61,6 +61,9 @@ const COLUMN_SUFFIXES: [&str; 19] = [
     "peak_impact_moment",
 ];
 
+/// The columns of each closure of a closed-chain sweep, after the joints'.
+const CLOSURE_SUFFIXES: [&str; 4] = ["peak_force", "peak_force_t", "peak_moment", "peak_moment_t"];
+
 fn out_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output {
         path: path.to_path_buf(),
@@ -106,11 +109,26 @@ impl SweepResult {
                 h.push(format!("{j}.{s}"));
             }
         }
+        for c in self.closure_names() {
+            for s in CLOSURE_SUFFIXES {
+                h.push(format!("{c}.{s}"));
+            }
+        }
         h
+    }
+
+    /// The closures' names (a closed-chain sweep's), from the first run that has them.
+    fn closure_names(&self) -> Vec<String> {
+        self.rows
+            .iter()
+            .find(|r| !r.closures.is_empty())
+            .map(|r| r.closures.iter().map(|c| c.name.clone()).collect())
+            .unwrap_or_default()
     }
 
     /// The CSV records, one per run, in grid order.
     pub fn records(&self) -> Vec<Vec<String>> {
+        let closures = self.closure_names();
         self.rows
             .iter()
             .map(|r| {
@@ -141,6 +159,19 @@ impl SweepResult {
                         })),
                         None => {
                             rec.extend(std::iter::repeat_n(String::new(), COLUMN_SUFFIXES.len()))
+                        }
+                    }
+                }
+                for name in &closures {
+                    match r.closures.iter().find(|c| &c.name == name) {
+                        Some(c) => rec.extend([
+                            num(c.peak_force),
+                            crate::text::short(c.peak_force_t),
+                            num(c.peak_moment),
+                            crate::text::short(c.peak_moment_t),
+                        ]),
+                        None => {
+                            rec.extend(std::iter::repeat_n(String::new(), CLOSURE_SUFFIXES.len()))
                         }
                     }
                 }

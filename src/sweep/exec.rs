@@ -35,6 +35,7 @@ impl Sweep {
             sizing: None,
             labels: labels.clone(),
             max_relative_error: None,
+            closures: Vec::new(),
         };
         let (model, scenario) = match self.instance(&values) {
             Ok(x) => x,
@@ -66,6 +67,18 @@ impl Sweep {
                     sizing: Some(report.sizing),
                     labels,
                     max_relative_error,
+                    closures: report
+                        .closures
+                        .iter()
+                        .flat_map(|c| &c.closures)
+                        .map(|c| crate::sweep::result::ClosurePeaks {
+                            name: c.name.clone(),
+                            peak_force: c.peak_force,
+                            peak_force_t: c.peak_force_at,
+                            peak_moment: c.peak_moment,
+                            peak_moment_t: c.peak_moment_at,
+                        })
+                        .collect(),
                 }
             }
             Err(e) => failed(e),

@@ -316,9 +316,11 @@ impl Sweep {
                     )
                 }
                 "time_scale" => {
+                    let on_loops = crate::drive::closure::on_loops(model, &scenario.closures);
                     for (j, d) in scenario.drives.iter().enumerate() {
-                        // A mimic follower of a free leader is free too: name the leader.
-                        if model.joints[j].mimic.is_some() {
+                        // A mimic follower of a free leader is free too: name the leader. A
+                        // loop's passive joint follows the drivers.
+                        if model.joints[j].mimic.is_some() || on_loops[j] {
                             continue;
                         }
                         if let Drive::Effort { .. } = d {

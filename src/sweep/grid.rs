@@ -192,10 +192,15 @@ impl Sweep {
                             .all(|x| *x >= 0.0 && x.fract() == 0.0 && (*x as usize) < entries.len())
                         && entries.iter().all(|(n, a)| a.validate(n).is_ok())
                 }
-                Parameter::TimeScale => !scenario
-                    .drives
-                    .iter()
-                    .any(|d| matches!(d, Drive::Effort { .. })),
+                Parameter::TimeScale => {
+                    // A loop's passive joints follow the drivers: the same path, scaled.
+                    let on_loops = crate::drive::closure::on_loops(&model, &scenario.closures);
+                    !scenario
+                        .drives
+                        .iter()
+                        .enumerate()
+                        .any(|(j, d)| !on_loops[j] && matches!(d, Drive::Effort { .. }))
+                }
             };
             if !ok {
                 return Err(Error::scenario(

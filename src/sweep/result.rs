@@ -53,6 +53,24 @@ pub struct Row {
     /// largest load: see [`crate::output::report::JointError::relative_actuation`]), worst joint.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_relative_error: Option<f64>,
+    /// Per closure of the scenario (a closed-chain run): its peak loads over the run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub closures: Vec<ClosurePeaks>,
+}
+
+/// A closure's peak loads over one run of a sweep (a closure bearing's sizing numbers).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClosurePeaks {
+    /// The closure's name.
+    pub name: String,
+    /// Peak |force| (N) and when (s).
+    pub peak_force: f64,
+    /// When the peak force occurs (s).
+    pub peak_force_t: f64,
+    /// Peak |moment| about the closure origin (N·m).
+    pub peak_moment: f64,
+    /// When the peak moment occurs (s).
+    pub peak_moment_t: f64,
 }
 
 /// A finished sweep.

@@ -2303,3 +2303,48 @@ fn a_mimic_standing_in_for_the_loop_is_switched_off() {
         .to_string();
     assert!(e.contains("only mimic = false"), "{e}");
 }
+
+/// A sweep over a closed chain carries each closure's peak loads, one column set per closure
+/// (wiring, not physics: the columns of the unscaled run are the single run's own report), and
+/// `time_scale` applies to a loop whose passive joints follow its drivers.
+#[test]
+fn a_sweep_carries_the_closures_peak_loads() {
+    use kinetostat::sweep::{SweepFile, SweepOptions};
+    let dir = std::env::temp_dir().join(format!("kinetostat-closure-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = robots().join("four_bar.toml");
+    let text = format!(
+        "scenario = '{}'\nout = 'fb.csv'\n[[vary]]\nparameter = 'time_scale'\nvalues = [1.0, 2.0]\n",
+        base.display()
+    );
+    let path = dir.join("fb_sweep.toml");
+    std::fs::write(&path, text).unwrap();
+    let res = SweepFile::read(&path)
+        .unwrap()
+        .run(&SweepOptions {
+            jobs: Some(1),
+            mcap_dir: None,
+            progress: None,
+            shard: None,
+        })
+        .unwrap();
+    let header = res.header();
+    for s in ["peak_force", "peak_force_t", "peak_moment", "peak_moment_t"] {
+        assert!(
+            header.contains(&format!("coupler_rocker.{s}")),
+            "{header:?}"
+        );
+    }
+    let f = ScenarioFile::read(&base).unwrap();
+    let report = kinetostat::run::simulate(Arc::new(f.model), f.scenario, &[]).unwrap();
+    let single = &report.closures.as_ref().unwrap().closures[0];
+    let row = &res.rows[0].closures[0];
+    assert_eq!(row.name, "coupler_rocker");
+    assert_eq!(row.peak_force, single.peak_force);
+    assert_eq!(row.peak_force_t, single.peak_force_at);
+    // Run twice as slowly, the same path needs less force at the pin (inertia falls by 4,
+    // gravity stays), and the run is twice as long.
+    let slow = &res.rows[1].closures[0];
+    assert!(slow.peak_force < row.peak_force && slow.peak_force > 0.0);
+    assert!(res.rows[1].sizing.as_ref().unwrap().duration > 1.9);
+}
