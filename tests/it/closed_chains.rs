@@ -2348,3 +2348,42 @@ fn a_sweep_carries_the_closures_peak_loads() {
     assert!(slow.peak_force < row.peak_force && slow.peak_force > 0.0);
     assert!(res.rows[1].sizing.as_ref().unwrap().duration > 1.9);
 }
+
+/// The slider-crank driven from its piston towards top dead centre (x = r + l = 0.25 m at
+/// t = 0.5 s): past it the loop has no solution, and the run stops there with an error naming
+/// the instant, the passive joints and the Jacobian's conditioning falling towards zero, never
+/// NaN.
+#[test]
+fn a_driver_pushing_the_loop_through_its_dead_centre_stops_the_run() {
+    let text = std::fs::read_to_string(robots().join("slider_crank.toml"))
+        .unwrap()
+        .replace(
+            "[joints.crank_joint]\nmotion = \"10*t\"",
+            "[joints.crank_joint]\npassive = true\nq0 = 0.3",
+        )
+        .replace(
+            "[joints.slider_joint]\npassive = true\nq0 = 0.25",
+            "[joints.slider_joint]\nmotion = \"0.24 + 0.02*t\"",
+        );
+    assert!(text.contains("0.24 + 0.02*t") && text.contains("q0 = 0.3"));
+    let f = ScenarioFile::parse(&text, "piston.toml", Some(&robots()), RobotSource::Files).unwrap();
+    let mut sim = Simulation::new(Arc::new(f.model), f.scenario).unwrap();
+    let mut last = 0.0;
+    let err = sim
+        .run(|r| {
+            assert!(
+                r.wrenches
+                    .iter()
+                    .all(|w| w.force_world.iter().all(|x| x.is_finite()))
+            );
+            last = r.time;
+            Ok(())
+        })
+        .expect_err("the loop cannot pass its dead centre")
+        .to_string();
+    assert!(
+        err.contains("t = 0.501 s") && err.contains("crank_joint") && err.contains("conditioning"),
+        "{err}"
+    );
+    assert!((0.49..=0.5).contains(&last), "{last}");
+}

@@ -524,7 +524,9 @@ impl Loops {
             return Err(Error::scenario(
                 "closures",
                 format!(
-                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, or a step too long for the motion)"
+                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
+                    names(model, &self.dependent),
+                    self.factor.as_ref().map_or(f64::NAN, Factor::conditioning)
                 ),
             ));
         }
