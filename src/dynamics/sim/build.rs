@@ -241,6 +241,17 @@ impl Simulation {
         if let Some(w) = sim.loops.as_ref().and_then(|l| l.warning()) {
             sim.notes.push(w);
         }
+        // Free joints beside the loops move by rapier's dynamics, the loops kinematic within;
+        // the closed-chain reference checks the wrenches on that motion, not the motion.
+        if sim.loops.is_some()
+            && let Some(j) = (0..sim.model.joints.len())
+                .find(|&j| matches!(sim.scenario.drives[j], Drive::Effort { .. }))
+        {
+            sim.notes.push(format!(
+                "joint \"{}\" is free beside the closed loops: the run's wrenches are checked on its simulated motion, but that motion has no independent reference (the closed-chain reference integrates none)",
+                sim.model.joints[j].name
+            ));
+        }
         // The URDF's friction acts through an actuator only: say so where a free joint has some.
         let unused: Vec<&str> = sim
             .model
