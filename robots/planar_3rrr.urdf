@@ -110,7 +110,7 @@
       <inertia ixx="1.25e-3" ixy="0" ixz="0" iyy="1.3e-3" iyz="0" izz="2.5e-3"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.1 0" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.1 0" rpy="0 0 0"/>
       <geometry><cylinder radius="0.1" length="0.006"/></geometry>
       <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>
     </visual>

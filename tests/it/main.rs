@@ -23,6 +23,7 @@ mod hybrid_ur5;
 mod layers;
 mod mcap_log;
 mod meshes;
+mod parallel_3rrr;
 mod pendulums;
 mod piecewise_laws;
 mod pinocchio_reference;
