@@ -2387,3 +2387,99 @@ fn a_driver_pushing_the_loop_through_its_dead_centre_stops_the_run() {
     );
     assert!((0.49..=0.5).contains(&last), "{last}");
 }
+
+/// Every joint's crank-side numbers of a run, and the run itself, for the cut-elsewhere tests.
+fn crank_torques_and_runs(
+    f: ScenarioFile,
+) -> (Vec<f64>, Vec<kinetostat::dynamics::sim::StepResult>) {
+    let model = Arc::new(f.model);
+    let crank = model.joint_index("crank_joint").unwrap();
+    let mut sim = Simulation::new(model, f.scenario).unwrap();
+    let (mut tau, mut runs) = (Vec::new(), Vec::new());
+    sim.run(|r| {
+        tau.push(r.wrenches[crank].actuation);
+        runs.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    (tau, runs)
+}
+
+/// The slider-crank cut at the piston's slide instead of the wrist pin: the tree is then
+/// world → crank → rod → piston (the wrist pin a continuous joint), and a prismatic closure
+/// along world X holds the piston to its line. The mechanism is the same, so at every step the
+/// crank torque is the same as in robots/slider_crank.toml (whose crank torque the planar closed
+/// form above checks), and the prismatic closure carries what the original's slider joint did:
+/// the same in-plane force and moment on the piston, about the same point (the piston frame's
+/// origin), to rounding of the 3-4 N loads (1e-12).
+#[test]
+fn a_prismatic_closure_carries_what_the_slide_did() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-prismatic-cut-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = std::fs::read_to_string(robots().join("slider_crank.urdf")).unwrap();
+    let old = "  <joint name=\"slider_joint\" type=\"prismatic\">\n    <parent link=\"world\"/>\n    <child link=\"piston\"/>\n    <origin xyz=\"0 0 0.02\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>\n    <limit lower=\"-0.5\" upper=\"1.0\" effort=\"10000\" velocity=\"100\"/>\n  </joint>";
+    assert!(
+        urdf.contains(old),
+        "the slider joint as robots/slider_crank.urdf has it"
+    );
+    let cut = urdf.replace(
+        old,
+        "  <joint name=\"slider_joint\" type=\"continuous\">\n    <parent link=\"rod\"/>\n    <child link=\"piston\"/>\n    <origin xyz=\"0.2 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n  </joint>",
+    );
+    std::fs::write(dir.join("slider_crank.urdf"), cut).unwrap();
+    let toml = std::fs::read_to_string(robots().join("slider_crank.toml")).unwrap();
+    let at = toml.find("[[closures]]").unwrap();
+    let text = toml[..at].replace(
+        "[joints.slider_joint]\npassive = true\nq0 = 0.25",
+        "[joints.slider_joint]\npassive = true\nq0 = 0.0",
+    ) + "[[closures]]\nname = \"slide\"\ntype = \"prismatic\"\nparent = \"world\"\nparent_xyz = [0.0, 0.0, 0.02]\nchild = \"piston\"\naxis = [1.0, 0.0, 0.0]\n";
+    assert!(text.contains("q0 = 0.0\n") && !text.contains("wrist_pin"));
+    let f = ScenarioFile::parse(&text, "cut.toml", Some(&dir), RobotSource::Files).unwrap();
+    let (tau_cut, runs_cut) = crank_torques_and_runs(f);
+    let original = ScenarioFile::read(&robots().join("slider_crank.toml")).unwrap();
+    let slider = original.model.joint_index("slider_joint").unwrap();
+    let (tau, runs) = crank_torques_and_runs(original);
+    assert_eq!(tau.len(), tau_cut.len());
+    let (mut e_tau, mut e_force, mut e_moment) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..tau.len() {
+        e_tau = e_tau.max((tau[k] - tau_cut[k]).abs());
+        let (slide, held) = (&runs_cut[k].closures[0], &runs[k].wrenches[slider]);
+        e_force = e_force.max((slide.force_world.y - held.force_world.y).abs());
+        e_moment = e_moment.max((slide.torque_world.z - held.torque_world.z).abs());
+        // Along the slide, neither carries anything.
+        assert!(slide.force_world.x.abs() < 1e-12 && held.actuation.abs() < 1e-12);
+    }
+    println!(
+        "prismatic cut: crank torque {e_tau:.2e} N*m, slide force {e_force:.2e} N, moment {e_moment:.2e} N*m"
+    );
+    assert!(e_tau < 1e-12 && e_force < 1e-12 && e_moment < 1e-12);
+}
+
+/// The four-bar closed by a universal joint (about Z on the coupler, about the rocker's X on the
+/// rocker) instead of a revolute: the planar motion needs only the rotation about Z, so the
+/// mechanism moves the same, its crank torque is the same at every step (the determinate part
+/// does not depend on the closure's type), and the loop has 2 redundant constraints (4
+/// constraints of rank 2) where the revolute had 3.
+#[test]
+fn a_universal_closure_leaves_the_planar_loads_as_they_were() {
+    let toml = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let universal =
+        toml.replace("type = \"revolute\"", "type = \"universal\"") + "axis2 = [1.0, 0.0, 0.0]\n";
+    assert!(universal.contains("universal"));
+    let read =
+        |t: &str| ScenarioFile::parse(t, "u.toml", Some(&robots()), RobotSource::Files).unwrap();
+    let f = read(&universal);
+    let model = Arc::new(f.model.clone());
+    let sim = Simulation::new(model, f.scenario.clone()).unwrap();
+    let m = sim.mobility().unwrap();
+    assert_eq!((m.constraints, m.rank, m.redundant, m.dof), (4, 2, 2, 1));
+    let (tau_u, _) = crank_torques_and_runs(f);
+    let (tau, _) = crank_torques_and_runs(read(&toml));
+    let worst = tau
+        .iter()
+        .zip(&tau_u)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("universal closure: crank torque differs by {worst:.2e} N*m");
+    assert!(worst < 1e-12, "{worst:e}");
+}

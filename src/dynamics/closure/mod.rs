@@ -438,7 +438,7 @@ impl Loops {
                 .collect::<Vec<_>>()
                 .join(", ");
             format!(
-                "the loops are over-constrained: {} of their {} constraint equations are redundant, so these reaction components are statically indeterminate and the run gives one choice of them (the minimum-norm closure wrenches), not physics: {list}. The drivers' efforts and the other components are determinate. A determinate model frees the redundant directions (for a 3-D four-bar: a spherical joint at one end of the coupler and a universal at the other)",
+                "the loops are over-constrained: {} of their {} constraint equations are redundant, so these reaction components are statically indeterminate and the run gives one choice of them (the minimum-norm closure wrenches), not physics: {list}. The drivers' efforts and the other components are determinate. A determinate model frees the redundant directions (a planar loop of revolutes is over-constrained in 3-D by its out-of-plane directions; a 3-D four-bar with a spherical joint at one end of the coupler and a universal at the other is determinate)",
                 m.redundant, m.constraints
             )
         })

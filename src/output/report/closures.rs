@@ -170,18 +170,26 @@ impl ClosuresReport {
             m.dependent.join(", "),
             sci(self.max_residual, 2)
         );
+        // A peak that prints as zero is rounding noise: its time means nothing.
+        let at = |v: f64, t: f64| {
+            if fixed(v, 6).trim_start_matches('-') == "0.000000" {
+                String::new()
+            } else {
+                format!(" at t = {} s", crate::text::short(t))
+            }
+        };
         for c in &self.closures {
             let _ = write!(
                 s,
-                "  {} ({}, {} on {}): peak |F| {} N at t = {} s, peak |M| {} N*m at t = {} s",
+                "  {} ({}, {} on {}): peak |F| {} N{}, peak |M| {} N*m{}",
                 c.name,
                 c.kind,
                 c.parent,
                 c.child,
                 fixed(c.peak_force, 6),
-                crate::text::short(c.peak_force_at),
+                at(c.peak_force, c.peak_force_at),
                 fixed(c.peak_moment, 6),
-                crate::text::short(c.peak_moment_at),
+                at(c.peak_moment, c.peak_moment_at),
             );
             if let (Some(f), Some(t)) = (c.max_error_force, c.max_error_torque) {
                 let _ = write!(
