@@ -160,10 +160,13 @@ impl ClosedReference {
                 .iter()
                 .map(|&j| self.tmp[j].actuation - (effort[j] - self.damping[j] * qd[j])),
         );
-        let lambda = a
-            .svd(true, true)
-            .solve(&b, 1e-12)
-            .map_err(|e| Error::scenario("closures (reference)", e))?;
+        let lambda = if a.nrows() == 0 || a.ncols() == 0 {
+            DVector::zeros(units.len())
+        } else {
+            a.svd(true, true)
+                .solve(&b, 1e-12)
+                .map_err(|e| Error::scenario("closures (reference)", e))?
+        };
         let mut all = loads.to_vec();
         self.closure_wrenches.clear();
         self.closure_wrenches

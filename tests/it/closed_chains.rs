@@ -2483,3 +2483,56 @@ fn a_universal_closure_leaves_the_planar_loads_as_they_were() {
     println!("universal closure: crank torque differs by {worst:.2e} N*m");
     assert!(worst < 1e-12, "{worst:e}");
 }
+
+/// Two inputs a review found unguarded: a closure between links the tree already holds
+/// rigidly (fixed joints only between them: no loop moves), and a `<mimic>` follower, off the
+/// loop, of a loop's passive joint (the coupling would not see the loop solve's motion, and the
+/// follower would move on its own). Each is refused by name, never a panic or a silent run.
+#[test]
+fn a_rigid_closure_and_a_mimic_of_a_loop_joint_are_refused() {
+    let dir = std::env::temp_dir().join(format!(
+        "kinetostat-closure-refusals-{}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let inertial = "<inertial><mass value=\"1\"/><inertia ixx=\"1e-2\" ixy=\"0\" ixz=\"0\" iyy=\"1e-2\" iyz=\"0\" izz=\"1e-2\"/></inertial>";
+    std::fs::write(
+        dir.join("rigid.urdf"),
+        format!(
+            "<robot name=\"rigid\"><link name=\"world\"/>\
+             <joint name=\"j1\" type=\"fixed\"><parent link=\"world\"/><child link=\"a\"/><origin xyz=\"0 0 1\"/></joint><link name=\"a\">{inertial}</link>\
+             <joint name=\"j2\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 0 0\"/></joint><link name=\"b\">{inertial}</link>\
+             <joint name=\"j3\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/><origin xyz=\"1 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"-3\" upper=\"3\" effort=\"10\" velocity=\"10\"/></joint><link name=\"c\">{inertial}</link></robot>"
+        ),
+    )
+    .unwrap();
+    let text = "robot = \"rigid.urdf\"\ndt = 1e-3\nduration = 0.01\n[joints.j3]\nmotion = \"t\"\n[[closures]]\nname = \"weld\"\ntype = \"fixed\"\nparent = \"world\"\nparent_xyz = [1.0, 0.0, 1.0]\nchild = \"b\"\n";
+    let f = ScenarioFile::parse(text, "rigid.toml", Some(&dir), RobotSource::Files).unwrap();
+    let err = Simulation::new(Arc::new(f.model), f.scenario)
+        .err()
+        .expect("a closure across fixed joints only is refused")
+        .to_string();
+    assert!(err.contains("\"weld\"") && err.contains("rigidly"), "{err}");
+
+    // The four-bar with a flag on its rocker that mimics the rocker joint.
+    let urdf = std::fs::read_to_string(robots().join("four_bar.urdf")).unwrap();
+    let end = urdf.rfind("</robot>").unwrap();
+    let flag = format!(
+        "<joint name=\"flag_joint\" type=\"revolute\"><parent link=\"rocker\"/><child link=\"flag\"/><origin xyz=\"0.1 0 0.03\"/><axis xyz=\"0 0 1\"/><limit lower=\"-6\" upper=\"6\" effort=\"10\" velocity=\"100\"/><mimic joint=\"rocker_joint\"/></joint><link name=\"flag\">{inertial}</link>\n"
+    );
+    std::fs::write(
+        dir.join("four_bar.urdf"),
+        format!("{}{flag}{}", &urdf[..end], &urdf[end..]),
+    )
+    .unwrap();
+    let toml = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let f = ScenarioFile::parse(&toml, "flag.toml", Some(&dir), RobotSource::Files).unwrap();
+    let err = Simulation::new(Arc::new(f.model), f.scenario)
+        .err()
+        .expect("a mimic of a loop's passive joint is refused")
+        .to_string();
+    assert!(
+        err.contains("flag_joint") && err.contains("rocker_joint") && err.contains("mimic = false"),
+        "{err}"
+    );
+}

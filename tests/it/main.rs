@@ -9,6 +9,7 @@ mod actuator_sweep;
 mod actuators;
 mod bad_input;
 mod bad_scenarios;
+mod book;
 mod cli_behaviour;
 mod cli_help;
 mod closed_chains;

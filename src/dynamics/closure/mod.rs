@@ -101,6 +101,11 @@ pub(crate) struct Loops {
     /// Work space: link poses of the Newton iterations, link motions of the rates, and the
     /// joints' positions, velocities and accelerations of the step's solve.
     poses: Vec<Isometry3<f64>>,
+    phi: DVector<f64>,
+    saved: Vec<f64>,
+    gamma: Vec<f64>,
+    /// The passive joints, then the drivers: the columns of G.
+    loop_joints: Vec<usize>,
     motions: Vec<crate::dynamics::wrench::LinkMotion>,
     pub(crate) work: (Vec<f64>, Vec<f64>, Vec<f64>),
 }
@@ -195,12 +200,44 @@ impl Loops {
                 Drive::Fixed => {}
             }
         }
-        let rows: Vec<Vec<Row>> = scenario.closures.iter().map(kinematics::rows).collect();
-        let m = rows.iter().map(Vec::len).sum();
+        // A closure whose loop has no movable joint joins links the tree already holds rigidly.
+        for c in &scenario.closures {
+            let movable = (0..nj).any(|j| {
+                model.joints[j].kind != JointKind::Fixed
+                    && on_path[c.child][j] != on_path[c.parent][j]
+            });
+            if !movable {
+                return Err(Error::scenario(
+                    format!("closures: \"{}\"", c.name),
+                    format!(
+                        "links \"{}\" and \"{}\" are already joined rigidly by the tree (fixed joints only between them): the closure closes no loop that moves",
+                        model.links[c.parent].name, model.links[c.child].name
+                    ),
+                ));
+            }
+        }
         let mut is_dependent = vec![false; nj];
         for &j in &dependent {
             is_dependent[j] = true;
         }
+        // A <mimic> follower of a loop's passive joint would follow a joint the loop solve moves
+        // kinematically, which the couplings do not see.
+        let follower = model.joints.iter().enumerate().find_map(|(f, joint)| {
+            let m = joint.mimic?;
+            (!on_loop[f] && is_dependent[m.leader]).then_some((joint, m.leader))
+        });
+        if let Some((joint, leader)) = follower {
+            let leader = &model.joints[leader];
+            return Err(Error::scenario(
+                format!("closures: joint \"{}\"", joint.name),
+                format!(
+                    "is a <mimic> of the loop's passive joint \"{}\"; a mimic of a loop joint is not supported yet (switch it off with mimic = false in its [joints.NAME] table, and drive it or declare it passive)",
+                    leader.name
+                ),
+            ));
+        }
+        let rows: Vec<Vec<Row>> = scenario.closures.iter().map(kinematics::rows).collect();
+        let m = rows.iter().map(Vec::len).sum();
         let mut loops = Loops {
             closures: scenario.closures.clone(),
             rows,
@@ -220,6 +257,10 @@ impl Loops {
             residual_now: 0.0,
             factor: None,
             poses: Vec::new(),
+            phi: DVector::zeros(0),
+            saved: Vec::new(),
+            gamma: Vec::new(),
+            loop_joints: Vec::new(),
             motions: Vec::new(),
             work: Default::default(),
         };
@@ -236,11 +277,17 @@ impl Loops {
                         .join(", ")
                 ),
                 format!(
-                    "the loop cannot assemble at t = 0: the closure equations keep a residual of {res:.3e} (m or rad) after {iters} Newton steps from the start pose (the drivers at t = 0, the passive joints at q0); check the closure frames and the links' lengths"
+                    "the loop cannot assemble at t = 0: the closure equations keep a residual of {res:.3e} (m or rad) after {iters} Newton steps from the start pose (the drivers at t = 0, the passive joints at q0); check the closure frames and the links' lengths, and if the start pose is a singular one (a linkage fully stretched or folded, as a URDF's zero pose often is), give the passive joints q0 guesses near the assembly you want"
                 ),
             ));
         }
         loops.residual = res;
+        loops.loop_joints = loops
+            .dependent
+            .iter()
+            .chain(&loops.drivers)
+            .copied()
+            .collect();
         loops.analyse(model, q)?;
         for &j in &loops.dependent {
             loops.q[j] = q[j];
@@ -293,8 +340,11 @@ impl Loops {
         // or stops falling, so that what the tolerance admits is not left in the positions;
         // the previous iterate is kept if a step made things worse.
         const POLISHED: f64 = 1e-15;
-        let mut phi = DVector::zeros(self.m);
-        let mut prev: Option<(f64, Vec<f64>)> = None;
+        let mut phi = std::mem::take(&mut self.phi);
+        phi.resize_vertically_mut(self.m, 0.0);
+        // The last iterate's residual, and its passive coordinates (in `saved`).
+        let mut prev: Option<f64> = None;
+        let mut saved = std::mem::take(&mut self.saved);
         let mut poses = std::mem::take(&mut self.poses);
         let mut fresh = !quasi || self.factor.is_none();
         // A factor of this solve's own, once it refactors (the instant's factor in
@@ -309,13 +359,13 @@ impl Loops {
                 outcome = (f64::INFINITY, it);
                 break;
             }
-            if let Some((p, saved)) = &prev {
-                if *p <= POSITION_TOLERANCE && res >= 0.5 * p {
-                    outcome = if res > *p {
-                        for &j in &self.dependent {
-                            q[j] = saved[j];
+            if let Some(p) = prev {
+                if p <= POSITION_TOLERANCE && res >= 0.5 * p {
+                    outcome = if res > p {
+                        for (&j, &x) in self.dependent.iter().zip(&saved) {
+                            q[j] = x;
                         }
-                        (*p, it)
+                        (p, it)
                     } else {
                         (res, it)
                     };
@@ -347,12 +397,16 @@ impl Loops {
                 outcome = (res, it);
                 break;
             }
-            prev = Some((res, q.to_vec()));
+            prev = Some(res);
+            saved.clear();
+            saved.extend(self.dependent.iter().map(|&j| q[j]));
             for (i, &j) in self.dependent.iter().enumerate() {
                 q[j] -= step[i];
             }
         }
         self.poses = poses;
+        self.phi = phi;
+        self.saved = saved;
         outcome
     }
 
@@ -455,13 +509,7 @@ impl Loops {
         t: f64,
     ) -> Result<()> {
         let nd = self.dependent.len();
-        let loop_joints: Vec<usize> = self
-            .dependent
-            .iter()
-            .chain(&self.drivers)
-            .copied()
-            .collect();
-        let g = self.jacobian(model, poses, &loop_joints);
+        let g = self.jacobian(model, poses, &self.loop_joints);
         let factor = Factor::new(g.columns(0, nd).into_owned());
         let cond = factor.conditioning();
         if cond.is_nan() || cond <= 1e-8 {
@@ -478,6 +526,19 @@ impl Loops {
         let vd = factor
             .least_squares(&rhs)
             .ok_or_else(|| Error::scenario("closures", "the loop's rate solve failed"))?;
+        // The rows must be consistent: drivers the loops do not allow leave a residual the
+        // passive joints cannot take (the ranks at the start pose may hide it).
+        let left = (&factor.q * (&factor.r * &vd) - &rhs).amax();
+        if left > 1e-9 * rhs.amax().max(1e-300) && left > 1e-12 {
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "at t = {t} s the prescribed joints {} move the loops in a way the closures do not allow (a velocity residual of {left:.3e} that the passive joints {} cannot take): the drivers over-determine the mechanism here, though not at its start pose; make some of them passive",
+                    names(model, &self.drivers),
+                    names(model, &self.dependent)
+                ),
+            ));
+        }
         for (i, &j) in self.dependent.iter().enumerate() {
             qd[j] = vd[i];
             qdd[j] = 0.0;
@@ -485,7 +546,8 @@ impl Loops {
         // γ: the rows' time derivative with the dependent accelerations at zero.
         let mut motions = std::mem::take(&mut self.motions);
         crate::dynamics::wrench::link_motions(model, poses, qd, qdd, &mut motions);
-        let mut gamma = Vec::with_capacity(self.m);
+        let mut gamma = std::mem::take(&mut self.gamma);
+        gamma.clear();
         for (c, rows) in self.closures.iter().zip(&self.rows) {
             let f = Frames::at(c, poses);
             let p = f.p();
@@ -500,7 +562,8 @@ impl Loops {
             kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
         }
         self.motions = motions;
-        let rhs = -DVector::from_vec(gamma);
+        let rhs = -DVector::from_column_slice(&gamma);
+        self.gamma = gamma;
         let ad = factor
             .least_squares(&rhs)
             .ok_or_else(|| Error::scenario("closures", "the loop's acceleration solve failed"))?;
@@ -524,7 +587,7 @@ impl Loops {
             return Err(Error::scenario(
                 "closures",
                 format!(
-                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
+                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, drivers the loops do not allow away from the start pose, where a singular pose can hide it, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
                     names(model, &self.dependent),
                     self.factor.as_ref().map_or(f64::NAN, Factor::conditioning)
                 ),

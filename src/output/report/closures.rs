@@ -166,8 +166,16 @@ impl ClosuresReport {
             m.rank,
             m.redundant,
             m.dof,
-            m.drivers.join(", "),
-            m.dependent.join(", "),
+            if m.drivers.is_empty() {
+                "no driver".into()
+            } else {
+                m.drivers.join(", ")
+            },
+            if m.dependent.is_empty() {
+                "none".into()
+            } else {
+                m.dependent.join(", ")
+            },
             sci(self.max_residual, 2)
         );
         // A peak that prints as zero is rounding noise: its time means nothing.
