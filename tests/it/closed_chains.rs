@@ -2536,3 +2536,30 @@ fn a_rigid_closure_and_a_mimic_of_a_loop_joint_are_refused() {
         "{err}"
     );
 }
+
+/// Assembling from a poor start guess: the four-bar's passive joints at 0.05 rad each, near the
+/// stretched (singular) pose, where full Newton steps overshoot and stall. Halving the steps that
+/// do not lower the residual reaches the open branch, whose angles at t = 0 the closed-form
+/// position analysis gives (θ3 − θ2 = 1.048228227344990 and θ4 = 1.814192416271976 rad, the
+/// shipped file's q0): to 1e-12 rad, the loop tolerance carried to the angles.
+#[test]
+fn assembly_from_a_poor_guess_reaches_the_open_branch() {
+    let text = std::fs::read_to_string(robots().join("four_bar.toml"))
+        .unwrap()
+        .replace("q0 = 1.048228227344990", "q0 = 0.05")
+        .replace("q0 = 1.814192416271976", "q0 = 0.05");
+    assert_eq!(text.matches("q0 = 0.05").count(), 2);
+    let f = ScenarioFile::parse(&text, "guess.toml", Some(&robots()), RobotSource::Files).unwrap();
+    let model = Arc::new(f.model);
+    let (coupler, rocker) = (
+        model.joint_index("coupler_joint").unwrap(),
+        model.joint_index("rocker_joint").unwrap(),
+    );
+    let mut sim = Simulation::new(model, f.scenario).unwrap();
+    let r = sim.advance().unwrap();
+    let (q3, q4) = (r.joints[coupler].position, r.joints[rocker].position);
+    assert!(
+        (q3 - 1.048228227344990).abs() < 1e-12 && (q4 - 1.814192416271976).abs() < 1e-12,
+        "assembled at ({q3}, {q4})"
+    );
+}

@@ -403,6 +403,25 @@ impl Loops {
             for (i, &j) in self.dependent.iter().enumerate() {
                 q[j] -= step[i];
             }
+            // Assembling (no previous instant to start near): a step that does not lower the
+            // residual is halved until it does, so that a start pose near a singular one (a
+            // stretched linkage: a Jacobian of nearly lower rank, a huge step) still reaches an
+            // assembly. Along a run the guess is within O(dt⁴) and full steps are taken.
+            if !quasi {
+                let mut scale = 1.0;
+                for _ in 0..40 {
+                    poses_into(model, q, &mut poses);
+                    self.residuals(&poses, &mut phi);
+                    let trial = phi.amax();
+                    if trial.is_finite() && trial < res {
+                        break;
+                    }
+                    scale *= 0.5;
+                    for ((i, &j), &x) in self.dependent.iter().enumerate().zip(&saved) {
+                        q[j] = x - scale * step[i];
+                    }
+                }
+            }
         }
         self.poses = poses;
         self.phi = phi;
