@@ -2559,7 +2559,7 @@ fn assembly_from_a_poor_guess_reaches_the_open_branch() {
     let r = sim.advance().unwrap();
     let (q3, q4) = (r.joints[coupler].position, r.joints[rocker].position);
     assert!(
-        (q3 - 1.048228227344990).abs() < 1e-12 && (q4 - 1.814192416271976).abs() < 1e-12,
+        (q3 - 1.048_228_227_344_99).abs() < 1e-12 && (q4 - 1.814_192_416_271_976).abs() < 1e-12,
         "assembled at ({q3}, {q4})"
     );
 }
