@@ -2563,3 +2563,30 @@ fn assembly_from_a_poor_guess_reaches_the_open_branch() {
         "assembled at ({q3}, {q4})"
     );
 }
+
+/// A closure frame given upside down on the child (its axis antiparallel to the parent's when
+/// closed: rpy = (π, 0, 0)) still names the same revolute line: the run is the shipped
+/// four-bar's, its crank torque the same at every step to rounding (1e-12 N·m of 1.8 N·m), and
+/// the redundancy the same.
+#[test]
+fn a_closure_frame_given_upside_down_is_the_same_revolute() {
+    let toml = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let flipped = toml.replace(
+        "child_xyz = [0.25, 0.0, 0.0]",
+        "child_xyz = [0.25, 0.0, 0.0]\nchild_rpy = [3.141592653589793, 0.0, 0.0]",
+    );
+    assert_ne!(flipped, toml);
+    let read =
+        |t: &str| ScenarioFile::parse(t, "f.toml", Some(&robots()), RobotSource::Files).unwrap();
+    let f = read(&flipped);
+    let sim = Simulation::new(Arc::new(f.model.clone()), f.scenario.clone()).unwrap();
+    assert_eq!(sim.mobility().unwrap().redundant, 3);
+    let (a, _) = crank_torques_and_runs(f);
+    let (b, _) = crank_torques_and_runs(read(&toml));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "{worst:e}");
+}

@@ -111,7 +111,12 @@ impl Frames {
         let rb = self.b.rotation.to_rotation_matrix();
         let dp = self.b.translation.vector - self.a.translation.vector;
         let turned = match c.kind {
-            ClosureKind::Revolute => (ra * c.axis).cross(&(rb * c.axis)),
+            ClosureKind::Revolute => {
+                // e · (a_A × a_B) vanishes with the axes antiparallel too, where its derivative
+                // is −e · ω_rel: the sign keeps φ's Jacobian the velocity rows' on both sides.
+                let (aa, ab) = (ra * c.axis, rb * c.axis);
+                aa.cross(&ab) * if aa.dot(&ab) < 0.0 { -1.0 } else { 1.0 }
+            }
             ClosureKind::Prismatic | ClosureKind::Fixed => {
                 let rel: UnitQuaternion<f64> = self.a.rotation.inverse() * self.b.rotation;
                 rel.scaled_axis()

@@ -121,16 +121,17 @@ impl Loops {
         model: &Model,
         poses: &[Isometry3<f64>],
         gd: &DMatrix<f64>,
+        redundant: usize,
     ) -> Vec<Indeterminate> {
+        // The null space of G_dᵀ: the eigenvectors of G_d G_dᵀ of its `redundant` smallest
+        // eigenvalues, the count the rank of G gave (one threshold for both).
         let gram = gd * gd.transpose();
         let eig = gram.symmetric_eigen();
-        let top = eig.eigenvalues.amax().max(1e-300);
+        let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+        order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
         let mut seen = vec![[false; 6]; model.joints.len() + self.closures.len()];
         let motions = vec![LinkMotion::default(); model.links.len()];
-        for (i, &ev) in eig.eigenvalues.iter().enumerate() {
-            if ev > 1e-12 * top {
-                continue;
-            }
+        for &i in order.iter().take(redundant) {
             let v = eig.eigenvectors.column(i).into_owned();
             let (mut loads, mut own) = (Vec::new(), Vec::new());
             self.apply(poses, &v, &mut loads, &mut own);

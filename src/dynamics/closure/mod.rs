@@ -495,7 +495,7 @@ impl Loops {
             indeterminate: Vec::new(),
         };
         if self.m > r {
-            self.mobility.indeterminate = self.indeterminate(model, &poses, &gd);
+            self.mobility.indeterminate = self.indeterminate(model, &poses, &gd, self.m - r);
         }
         Ok(())
     }
