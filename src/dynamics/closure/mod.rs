@@ -288,7 +288,20 @@ impl Loops {
             .chain(&loops.drivers)
             .copied()
             .collect();
-        loops.analyse(model, q)?;
+        // A second pose, one step on, for the ranks: a start pose may be singular (a stretched
+        // linkage), where the ranks drop and hide what the mechanism generically is.
+        let probe = {
+            let t1 = scenario.dt.min(scenario.duration);
+            let mut q1 = q.to_vec();
+            for &j in &loops.drivers {
+                if let Drive::Prescribed(law) = &scenario.drives[j] {
+                    q1[j] = law.value(t1)?;
+                }
+            }
+            let (res1, _) = loops.solve_positions(model, &mut q1, false);
+            (res1 <= POSITION_TOLERANCE).then_some(q1)
+        };
+        loops.analyse(model, q, probe.as_deref())?;
         for &j in &loops.dependent {
             loops.q[j] = q[j];
         }
@@ -430,7 +443,7 @@ impl Loops {
     }
 
     /// The ranks at the assembled start pose: the mobility, refusals, the redundancy.
-    fn analyse(&mut self, model: &Model, q: &[f64]) -> Result<()> {
+    fn analyse(&mut self, model: &Model, q: &[f64], probe: Option<&[f64]>) -> Result<()> {
         let poses = model.forward_kinematics(q);
         let all: Vec<usize> = self
             .drivers
@@ -450,7 +463,13 @@ impl Loops {
         };
         let g = self.jacobian(model, &poses, &all);
         let gd = self.jacobian(model, &poses, &self.dependent);
-        let (r, rd) = (rank(&g), rank(&gd));
+        let (mut r, mut rd) = (rank(&g), rank(&gd));
+        // The generic ranks: the larger at the start pose and the probe one step on.
+        if let Some(q1) = probe {
+            let p1 = model.forward_kinematics(q1);
+            r = r.max(rank(&self.jacobian(model, &p1, &all)));
+            rd = rd.max(rank(&self.jacobian(model, &p1, &self.dependent)));
+        }
         let nd = self.dependent.len();
         if rd < nd {
             return Err(Error::scenario(
@@ -495,6 +514,15 @@ impl Loops {
             indeterminate: Vec::new(),
         };
         if self.m > r {
+            // At the probe pose where there is one (generic where the start may not be).
+            let (poses, gd) = match probe {
+                Some(q1) => {
+                    let p1 = model.forward_kinematics(q1);
+                    let gd1 = self.jacobian(model, &p1, &self.dependent);
+                    (p1, gd1)
+                }
+                None => (poses, gd),
+            };
             self.mobility.indeterminate = self.indeterminate(model, &poses, &gd, self.m - r);
         }
         Ok(())
