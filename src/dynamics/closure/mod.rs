@@ -1,7 +1,7 @@
 //! Closed kinematic chains: the loops a scenario's [`Closure`]s make on the URDF's tree.
 //!
 //! Cut each loop at its closure and the robot is a tree with coordinates q; the closure becomes
-//! m constraint equations φ(q) = 0 ([`kinematics`]). The tree joints on a loop are the loop's
+//! m constraint equations φ(q) = 0 (`kinematics.rs`). The tree joints on a loop are the loop's
 //! **drivers** (prescribed) and its **dependent** joints (declared passive): the drivers' laws
 //! and the closures fix the dependent joints' motion.
 //!
@@ -12,7 +12,7 @@
 //! * **Velocities and accelerations** exactly: G_d q̇_d = −G_p q̇_p and G_d q̈_d = −γ, with G the
 //!   velocity rows and γ the rest of their time derivative (`kinematics`), by a
 //!   least-squares solve that is exact where the rows are consistent.
-//! * **Loads** ([`loads`]): with the motion known, the tree's Newton–Euler pass gives each
+//! * **Loads** (`loads.rs`): with the motion known, the tree's Newton–Euler pass gives each
 //!   dependent joint's axial load Q_d without the closures; the closures' wrenches λ must
 //!   make it what acts on those joints (their damping), `G_dᵀ λ = Q_d − τ_d`, and a second
 //!   pass with λ on both links of each closure gives every joint's wrench. The drivers'
