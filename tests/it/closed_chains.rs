@@ -2338,6 +2338,8 @@ fn a_sweep_carries_the_closures_peak_loads() {
     let f = ScenarioFile::read(&base).unwrap();
     let report = kinetostat::run::simulate(Arc::new(f.model), f.scenario, &[]).unwrap();
     let single = &report.closures.as_ref().unwrap().closures[0];
+    // The planar four-bar's closure has indeterminate components: its peaks say so.
+    assert!(single.includes_indeterminate);
     let row = &res.rows[0].closures[0];
     assert_eq!(row.name, "coupler_rocker");
     assert_eq!(row.peak_force, single.peak_force);

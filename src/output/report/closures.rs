@@ -81,6 +81,9 @@ pub struct ClosureSummary {
     /// The same of any moment component (N·m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_error_torque: Option<f64>,
+    /// Some of this closure's components are statically indeterminate (an over-constrained
+    /// loop): its peaks then hold the minimum-norm choice of those, not physics alone.
+    pub includes_indeterminate: bool,
 }
 
 /// The closures of a run.
@@ -101,13 +104,16 @@ pub(crate) struct ClosureTracker {
 
 impl ClosureTracker {
     pub(crate) fn new(model: &Model, closures: &[Closure], mobility: Mobility) -> ClosureTracker {
+        let indeterminate = |name: &str| mobility.indeterminate.iter().any(|i| i.element == name);
+        let flags: Vec<bool> = closures.iter().map(|c| indeterminate(&c.name)).collect();
         ClosureTracker {
             report: ClosuresReport {
                 mobility,
                 max_residual: 0.0,
                 closures: closures
                     .iter()
-                    .map(|c| ClosureSummary {
+                    .zip(flags)
+                    .map(|(c, includes_indeterminate)| ClosureSummary {
                         name: c.name.clone(),
                         kind: c.kind.as_str(),
                         parent: model.links[c.parent].name.clone(),
@@ -118,6 +124,7 @@ impl ClosureTracker {
                         peak_moment_at: 0.0,
                         max_error_force: None,
                         max_error_torque: None,
+                        includes_indeterminate,
                     })
                     .collect(),
             },
@@ -207,7 +214,19 @@ impl ClosuresReport {
                     sci(t, 2)
                 );
             }
+            if c.includes_indeterminate {
+                let _ = write!(
+                    s,
+                    " (over-constrained: the peaks include its indeterminate components, a minimum-norm choice)"
+                );
+            }
             let _ = writeln!(s);
+        }
+        if self.mobility.redundant > 0 {
+            let _ = writeln!(
+                s,
+                "  (the joints' bearing loads in the sizing table include their indeterminate components too)"
+            );
         }
     }
 }
