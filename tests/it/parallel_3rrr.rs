@@ -49,11 +49,12 @@
 //! part, from link twists this file derives itself from the reported joint states (the helpers of
 //! `closed_chains.rs`, copied).
 
+use crate::common::link_energy::{energies, energy_rates, link_motions};
 use kinetostat::dynamics::sim::Simulation;
 use kinetostat::dynamics::wrench::JointWrench;
-use kinetostat::model::{JointKind, Model};
+use kinetostat::model::Model;
 use kinetostat::run::scenario_file::ScenarioFile;
-use nalgebra::{Isometry3, Matrix3, Point3, Vector2, Vector3};
+use nalgebra::{Matrix3, Point3, Vector2, Vector3};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -674,92 +675,6 @@ fn weld_wrench(k: &Kin) -> (Vector3<f64>, Vector3<f64>) {
         f3,
         Vector3::new(0.0, 0.0, PAYLOAD.izz * m.al) + r.cross(&f3),
     )
-}
-
-// ---------------------------------------------------------------------------------------------
-// Link motion in 3-D from joint states, and the energy rates (copied from closed_chains.rs).
-
-#[derive(Clone, Copy, Debug)]
-struct LinkMotion3 {
-    pose: Isometry3<f64>,
-    w: Vector3<f64>,
-    dw: Vector3<f64>,
-    v: Vector3<f64>,
-    a: Vector3<f64>,
-}
-
-/// Every link's motion from the joint positions, velocities and accelerations: the poses by the
-/// model's forward kinematics, the twists by this file's recursion over the tree, with r the
-/// vector from the parent's origin to the child's and k the joint axis in world axes,
-/// `ω_c = ω_p + k q̇`, `α_c = α_p + k q̈ + ω_p × k q̇` (revolute), `v_c = v_p + ω_p × r (+ k q̇)`,
-/// `a_c = a_p + α_p × r + ω_p × (ω_p × r) (+ k q̈ + 2 ω_p × k q̇)` (prismatic terms in brackets).
-fn link_motions(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<LinkMotion3> {
-    let poses = model.forward_kinematics(q);
-    let mut m = vec![
-        LinkMotion3 {
-            pose: Isometry3::identity(),
-            w: Vector3::zeros(),
-            dw: Vector3::zeros(),
-            v: Vector3::zeros(),
-            a: Vector3::zeros(),
-        };
-        model.links.len()
-    ];
-    for (j, joint) in model.joints.iter().enumerate() {
-        let p = m[joint.parent];
-        let pose = poses[joint.child];
-        let r = pose.translation.vector - poses[joint.parent].translation.vector;
-        let k = pose.rotation * joint.axis;
-        let mut c = LinkMotion3 {
-            pose,
-            w: p.w,
-            dw: p.dw,
-            v: p.v + p.w.cross(&r),
-            a: p.a + p.dw.cross(&r) + p.w.cross(&p.w.cross(&r)),
-        };
-        match joint.kind {
-            JointKind::Revolute | JointKind::Continuous => {
-                c.w += k * qd[j];
-                c.dw += k * qdd[j] + p.w.cross(&k) * qd[j];
-            }
-            JointKind::Prismatic => {
-                c.v += k * qd[j];
-                c.a += k * qdd[j] + p.w.cross(&k) * (2.0 * qd[j]);
-            }
-            JointKind::Fixed => {}
-        }
-        m[joint.child] = c;
-    }
-    m
-}
-
-/// (dT/dt, dV/dt): `Σ m v_c · a_c + ω · (I_w α + ω × I_w ω)` and `−Σ m g · v_c`.
-fn energy_rates(model: &Model, motions: &[LinkMotion3], g: &Vector3<f64>) -> (f64, f64) {
-    let (mut dt, mut dv) = (0.0, 0.0);
-    for (link, lm) in model.links.iter().zip(motions) {
-        let rot = lm.pose.rotation.to_rotation_matrix();
-        let d = rot * link.com;
-        let vc = lm.v + lm.w.cross(&d);
-        let ac = lm.a + lm.dw.cross(&d) + lm.w.cross(&lm.w.cross(&d));
-        let iw = rot.matrix() * link.inertia * rot.matrix().transpose();
-        dt += link.mass * vc.dot(&ac) + lm.w.dot(&(iw * lm.dw + lm.w.cross(&(iw * lm.w))));
-        dv -= link.mass * g.dot(&vc);
-    }
-    (dt, dv)
-}
-
-/// (T, V), for the finite-difference self-check of [`energy_rates`].
-fn energies(model: &Model, motions: &[LinkMotion3], g: &Vector3<f64>) -> (f64, f64) {
-    let (mut t, mut v) = (0.0, 0.0);
-    for (link, lm) in model.links.iter().zip(motions) {
-        let rot = lm.pose.rotation.to_rotation_matrix();
-        let d = rot * link.com;
-        let vc = lm.v + lm.w.cross(&d);
-        let iw = rot.matrix() * link.inertia * rot.matrix().transpose();
-        t += 0.5 * link.mass * vc.norm_squared() + 0.5 * lm.w.dot(&(iw * lm.w));
-        v -= link.mass * g.dot(&(lm.pose.translation.vector + d));
-    }
-    (t, v)
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 
 pub mod bless;
 pub mod cli;
+pub mod link_energy;
 pub mod pinocchio;
 pub mod seed_actuator;
 pub mod seed_laws;
