@@ -305,6 +305,23 @@ fn v3(v: &[f64; 3]) -> [String; 3] {
     v.map(|x| fixed(x, 6))
 }
 
+/// One row of a wrench table: name, axes, force x y z, a gap, torque x y z.
+fn wrench_row(name: &str, axes: &str, f: &[f64; 3], t: &[f64; 3]) -> [String; 9] {
+    let [fx, fy, fz] = v3(f);
+    let [tx, ty, tz] = v3(t);
+    [
+        name.to_string(),
+        axes.to_string(),
+        fx,
+        fy,
+        fz,
+        String::new(),
+        tx,
+        ty,
+        tz,
+    ]
+}
+
 impl RunReport {
     /// The report as a table for a terminal. Every column is as wide as its widest entry (joint
     /// names included), and no number prints as a negative zero.
@@ -391,19 +408,7 @@ impl RunReport {
             // Columns: joint, axes, force x y z, a gap (three spaces in all), torque x y z.
             let mut rows: Vec<[String; 9]> = Vec::new();
             let mut push = |name: &str, axes: &str, f: &[f64; 3], t: &[f64; 3]| {
-                let [fx, fy, fz] = v3(f);
-                let [tx, ty, tz] = v3(t);
-                rows.push([
-                    name.to_string(),
-                    axes.to_string(),
-                    fx,
-                    fy,
-                    fz,
-                    String::new(),
-                    tx,
-                    ty,
-                    tz,
-                ]);
+                rows.push(wrench_row(name, axes, f, t))
             };
             for j in &tr.joints {
                 push(&j.name, "joint", &j.force, &j.torque);
@@ -448,19 +453,7 @@ impl RunReport {
                 );
                 let mut rows: Vec<[String; 9]> = Vec::new();
                 let mut push = |name: &str, axes: &str, f: &[f64; 3], t: &[f64; 3]| {
-                    let [fx, fy, fz] = v3(f);
-                    let [tx, ty, tz] = v3(t);
-                    rows.push([
-                        name.to_string(),
-                        axes.to_string(),
-                        fx,
-                        fy,
-                        fz,
-                        String::new(),
-                        tx,
-                        ty,
-                        tz,
-                    ]);
+                    rows.push(wrench_row(name, axes, f, t))
                 };
                 for c in &tr.closures {
                     push(&c.name, "closure", &c.force, &c.torque);
