@@ -46,6 +46,9 @@ pub enum ReferenceKind {
     /// A closed chain: the closures' wrenches and every joint's by Newton–Euler passes on the
     /// run's loop motion, with no constraint Jacobian.
     ClosedChain,
+    /// A closed chain that moves freely: its constrained dynamics integrated by RK4 with
+    /// projection onto the loops, the closed-chain wrenches on that motion.
+    ClosedChainForward,
 }
 
 impl ReferenceKind {
@@ -56,6 +59,7 @@ impl ReferenceKind {
             ReferenceKind::Rnea => "reference (RNEA)",
             ReferenceKind::ForwardDynamics => "reference (forward dynamics)",
             ReferenceKind::ClosedChain => "reference (closed-chain RNEA)",
+            ReferenceKind::ClosedChainForward => "reference (closed-chain forward dynamics)",
         }
     }
 
@@ -70,6 +74,9 @@ impl ReferenceKind {
             ReferenceKind::ClosedChain => {
                 "the closures' wrenches and every joint's by recursive Newton-Euler passes on the run's loop motion (unit closure wrenches give the loop's generalized forces; independent of rapier and of the simulation's constraint Jacobian)"
             }
+            ReferenceKind::ClosedChainForward => {
+                "the free closed chain's constrained dynamics integrated by RK4 with projection onto the loops (its own constraint rows and Newton-Euler mass matrix, independent of rapier and of the simulation's loop solve), with the closed-chain Newton-Euler wrenches on that motion"
+            }
         }
     }
 }
@@ -79,6 +86,8 @@ pub struct Reference {
     seed: Option<SeedReference>,
     forward: Option<ForwardReference>,
     closed: Option<super::closed::ClosedReference>,
+    /// A closed chain that moves freely: its integrated motion.
+    closed_forward: Option<super::closed_forward::ClosedForward>,
     /// The free joints' efforts (for the closed-chain reference's passive joints).
     efforts: Vec<Option<TimeFunction>>,
     /// The reference motion of every joint at the last instant (with a forward reference).
@@ -103,6 +112,10 @@ impl Reference {
     pub fn for_run(model: &Model, scenario: &Scenario) -> Result<Reference> {
         let n = model.joints.len();
         let closed = super::closed::ClosedReference::new(model, scenario);
+        let closed_forward = match &closed {
+            Some(_) => super::closed_forward::ClosedForward::new(model, scenario)?,
+            None => None,
+        };
         let seed = match closed {
             Some(_) => None,
             None => SeedReference::for_run(model, scenario),
@@ -115,6 +128,7 @@ impl Reference {
             seed,
             forward,
             closed,
+            closed_forward,
             efforts: scenario
                 .drives
                 .iter()
@@ -146,7 +160,9 @@ impl Reference {
 
     /// Which reference this is.
     pub fn kind(&self) -> ReferenceKind {
-        if self.closed.is_some() {
+        if self.closed_forward.is_some() {
+            ReferenceKind::ClosedChainForward
+        } else if self.closed.is_some() {
             ReferenceKind::ClosedChain
         } else if self.seed.is_some() {
             ReferenceKind::ClosedForm
@@ -191,6 +207,27 @@ impl Reference {
                     acceleration: s.qdd[j],
                 };
             }
+            return Ok(&self.out);
+        }
+        if let (Some(cf), Some(closed)) = (&mut self.closed_forward, &mut self.closed) {
+            cf.advance(model)?;
+            for (j, m) in self.motion.iter_mut().enumerate() {
+                *m = JointState {
+                    position: cf.q[j],
+                    velocity: cf.qd[j],
+                    acceleration: cf.qdd[j],
+                };
+            }
+            self.applied.clone_from(&cf.applied);
+            closed.solve(
+                model,
+                &mut self.rnea,
+                (&cf.q, &cf.qd, &cf.qdd),
+                gravity,
+                &cf.applied,
+                &cf.effort,
+                &mut self.out,
+            )?;
             return Ok(&self.out);
         }
         for j in 0..model.joints.len() {
@@ -268,7 +305,7 @@ impl Reference {
     /// The reference motion of every joint at the last instant computed, where the reference
     /// integrates one (runs with free joints); `None` where the motion is the laws' own.
     pub fn motion(&self) -> Option<&[JointState]> {
-        self.forward.as_ref().map(|_| &self.motion[..])
+        (self.forward.is_some() || self.closed_forward.is_some()).then_some(&self.motion[..])
     }
 
     /// Whether the reference's joint stops took an impact since the previous instant.

@@ -18,6 +18,7 @@ mod doc_commands;
 mod first_use;
 mod forward_dynamics;
 mod forward_reference;
+mod free_chains;
 mod fuzz;
 mod hybrid;
 mod hybrid_ur5;

@@ -24,7 +24,7 @@ const COMPONENTS: [&str; 6] = [
 impl Loops {
     /// The loads λ puts on the two links of every closure (world axes, at P), appended to
     /// `out`, and each closure's wrench in `wrenches`.
-    fn apply(
+    pub(super) fn apply(
         &self,
         poses: &[Isometry3<f64>],
         lambda: &DVector<f64>,

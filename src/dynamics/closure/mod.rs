@@ -24,6 +24,7 @@
 //! λ is the minimum-norm solution (components in N and N·m alike), the components that depend
 //! on that choice are named, and only the rest is physics.
 
+mod free;
 pub(super) mod kinematics;
 pub(super) mod loads;
 mod solve;
@@ -63,9 +64,12 @@ pub struct Mobility {
     pub rank: usize,
     /// Redundant ones: constraints − rank.
     pub redundant: usize,
-    /// The mechanism's degrees of freedom on its loops: loop joints − rank (equal to the
-    /// drivers' number, or the run is refused).
+    /// The mechanism's degrees of freedom on its loops: loop joints − rank. Those the drivers
+    /// do not take move freely (more drivers than this are refused).
     pub dof: usize,
+    /// The degrees of freedom left to the passive joints: dof − drivers (0 for a driven
+    /// mechanism).
+    pub free_dof: usize,
     /// The prescribed joints on the loops.
     pub drivers: Vec<String>,
     /// The passive joints the loops fix.
@@ -86,6 +90,15 @@ pub(crate) struct Loops {
     /// The dependent joints' applied efforts (a passive joint's is zero).
     efforts: Vec<Option<TimeFunction>>,
     pub(crate) mobility: Mobility,
+    /// The loops leave degrees of freedom to their passive joints (fewer drivers than the
+    /// mechanism's mobility): a closed chain that moves freely (`free.rs`).
+    pub(crate) free: bool,
+    /// With `free`: every free joint of the tree (the loops' passive joints and any other),
+    /// the unknowns of the constrained dynamics, and the closure wrenches λ of the instant.
+    pub(crate) free_joints: Vec<usize>,
+    /// With `free`: the passive loop joints held at their q0 at t = 0 (the free coordinates).
+    pub(crate) held: Vec<usize>,
+    lambda: DVector<f64>,
     /// The dependent joints' state at the current instant (indexed by joint).
     pub(crate) q: Vec<f64>,
     pub(crate) qd: Vec<f64>,
@@ -204,6 +217,10 @@ impl Loops {
             is_dependent,
             efforts,
             mobility: Mobility::default(),
+            free: false,
+            free_joints: Vec::new(),
+            held: Vec::new(),
+            lambda: DVector::zeros(0),
             q: vec![0.0; nj],
             qd: vec![0.0; nj],
             qdd: vec![0.0; nj],
@@ -220,6 +237,7 @@ impl Loops {
             motions: Vec::new(),
             work: Default::default(),
         };
+        let guess = q.to_vec();
         let (res, iters) = loops.solve_positions(model, q, false);
         if res.is_nan() || res > POSITION_TOLERANCE {
             return Err(Error::scenario(
@@ -257,7 +275,10 @@ impl Loops {
             let (res1, _) = loops.solve_positions(model, &mut q1, false);
             (res1 <= POSITION_TOLERANCE).then_some(q1)
         };
-        loops.analyse(model, q, probe.as_deref())?;
+        loops.analyse(model, scenario, q, probe.as_deref())?;
+        if loops.free {
+            loops.assemble_free(model, q, &guess)?;
+        }
         for &j in &loops.dependent {
             loops.q[j] = q[j];
         }
@@ -265,7 +286,13 @@ impl Loops {
     }
 
     /// The ranks at the assembled start pose: the mobility, refusals, the redundancy.
-    fn analyse(&mut self, model: &Model, q: &[f64], probe: Option<&[f64]>) -> Result<()> {
+    fn analyse(
+        &mut self,
+        model: &Model,
+        scenario: &Scenario,
+        q: &[f64],
+        probe: Option<&[f64]>,
+    ) -> Result<()> {
         let poses = model.forward_kinematics(q);
         let all: Vec<usize> = self
             .drivers
@@ -294,17 +321,29 @@ impl Loops {
         }
         let nd = self.dependent.len();
         if rd < nd {
-            return Err(Error::scenario(
-                "closures",
-                format!(
-                    "the loops leave {} degree(s) of freedom to the passive joints {} (loop joints {}, independent constraints {r}, drivers {}): closed chains that move freely are not supported yet; prescribe {} more of the loop's joints",
-                    nd - rd,
-                    names(model, &self.dependent),
-                    all.len(),
-                    self.drivers.len(),
-                    nd - rd
-                ),
-            ));
+            // Fewer drivers than the mechanism's mobility: the rest moves freely, integrated by
+            // rapier with the closures as impulse joints and projected back onto the loops
+            // (`free.rs`). What that path does not cover is refused.
+            self.free = true;
+            self.free_joints = (0..model.joints.len())
+                .filter(|&j| matches!(scenario.drives[j], Drive::Effort { .. }))
+                .collect();
+            for &j in &self.free_joints {
+                let joint = &model.joints[j];
+                let at = format!("closures: free joint \"{}\"", joint.name);
+                if scenario.actuators[j].is_some() {
+                    return Err(Error::scenario(
+                        at,
+                        "has an actuator, beside a closed chain that moves freely: the constrained dynamics of free loops do not include an actuator's reflected inertia and friction yet (prescribe the joint, or drop its actuator)",
+                    ));
+                }
+                if joint.mimic.is_some() {
+                    return Err(Error::scenario(
+                        at,
+                        "is a free <mimic> follower, beside a closed chain that moves freely: couplings and free loops together are not supported yet (switch the mimic off with mimic = false, or prescribe the joint)",
+                    ));
+                }
+            }
         }
         if r > rd {
             return Err(Error::scenario(
@@ -323,6 +362,7 @@ impl Loops {
             rank: r,
             redundant: self.m - r,
             dof: all.len() - r,
+            free_dof: nd - rd,
             drivers: self
                 .drivers
                 .iter()

@@ -45,8 +45,19 @@ impl Factor {
     }
 }
 
+/// The minimum-norm least-squares x of `g x = rhs`, singular values below 1e-10 of the largest
+/// taken as zero.
+pub(super) fn min_norm_solve(g: DMatrix<f64>, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+    if g.ncols() == 0 {
+        return Some(DVector::zeros(0));
+    }
+    let svd = g.svd(true, true);
+    let eps = 1e-10 * svd.singular_values.max();
+    svd.solve(rhs, eps.max(1e-300)).ok()
+}
+
 /// Link poses at `q` into `out` (the model's forward kinematics without allocating).
-fn poses_into(model: &Model, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
+pub(super) fn poses_into(model: &Model, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
     out.clear();
     out.resize(model.links.len(), Isometry3::identity());
     for (j, joint) in model.joints.iter().enumerate() {
@@ -150,16 +161,24 @@ impl Loops {
                 outcome = (res, it);
                 break;
             }
-            if fresh {
+            // Assembling, or on loops that move freely (more passive joints than independent
+            // constraints): the minimum-norm Newton step, from the SVD.
+            let step = if !quasi || self.free {
                 let g = self.jacobian(model, &poses, &self.dependent);
-                own = Some(Factor::new(g));
-            }
-            let factor = if fresh {
-                own.as_ref()
+                min_norm_solve(g, &phi)
             } else {
-                self.factor.as_ref()
+                if fresh {
+                    let g = self.jacobian(model, &poses, &self.dependent);
+                    own = Some(Factor::new(g));
+                }
+                let factor = if fresh {
+                    own.as_ref()
+                } else {
+                    self.factor.as_ref()
+                };
+                factor.and_then(|f| f.least_squares(&phi))
             };
-            let Some(step) = factor.and_then(|f| f.least_squares(&phi)) else {
+            let Some(step) = step else {
                 outcome = (res, it);
                 break;
             };
@@ -197,6 +216,38 @@ impl Loops {
         self.phi = phi;
         self.saved = saved;
         outcome
+    }
+
+    /// γ, the velocity rows' time derivative at the accelerations `qdd` (the unknown ones at
+    /// zero): G q̈ + γ = 0 along the loops.
+    pub(super) fn gamma(
+        &mut self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> DVector<f64> {
+        let mut motions = std::mem::take(&mut self.motions);
+        crate::dynamics::wrench::link_motions(model, poses, qd, qdd, &mut motions);
+        let mut gamma = std::mem::take(&mut self.gamma);
+        gamma.clear();
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            let p = f.p();
+            let (mut w_rel, mut v_rel) = (Vector3::zeros(), Vector3::zeros());
+            for (j, joint) in model.joints.iter().enumerate() {
+                if joint.kind != JointKind::Fixed {
+                    let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
+                    w_rel += w * qd[j];
+                    v_rel += v * qd[j];
+                }
+            }
+            kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
+        }
+        self.motions = motions;
+        let out = DVector::from_column_slice(&gamma);
+        self.gamma = gamma;
+        out
     }
 
     /// The dependent joints' velocities and accelerations at the instant of `poses`, from
@@ -245,26 +296,7 @@ impl Loops {
             qdd[j] = 0.0;
         }
         // γ: the rows' time derivative with the dependent accelerations at zero.
-        let mut motions = std::mem::take(&mut self.motions);
-        crate::dynamics::wrench::link_motions(model, poses, qd, qdd, &mut motions);
-        let mut gamma = std::mem::take(&mut self.gamma);
-        gamma.clear();
-        for (c, rows) in self.closures.iter().zip(&self.rows) {
-            let f = Frames::at(c, poses);
-            let p = f.p();
-            let (mut w_rel, mut v_rel) = (Vector3::zeros(), Vector3::zeros());
-            for (j, joint) in model.joints.iter().enumerate() {
-                if joint.kind != JointKind::Fixed {
-                    let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
-                    w_rel += w * qd[j];
-                    v_rel += v * qd[j];
-                }
-            }
-            kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
-        }
-        self.motions = motions;
-        let rhs = -DVector::from_column_slice(&gamma);
-        self.gamma = gamma;
+        let rhs = -self.gamma(model, poses, qd, qdd);
         let ad = factor
             .least_squares(&rhs)
             .ok_or_else(|| Error::scenario("closures", "the loop's acceleration solve failed"))?;

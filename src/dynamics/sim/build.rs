@@ -39,12 +39,33 @@ impl Simulation {
                     Drive::Effort { q0, .. } => q[j] = *q0,
                 }
             }
-            let loops = crate::dynamics::closure::Loops::new(&model, &scenario, &mut q)?;
-            if let Some(l) = &loops {
-                for &j in &l.dependent {
-                    scenario.drives[j] =
-                        Drive::Prescribed(crate::drive::motion::TimeFunction::constant(q[j]));
+            let mut loops = crate::dynamics::closure::Loops::new(&model, &scenario, &mut q)?;
+            match &mut loops {
+                // Loops that move freely: their passive joints stay free, from the assembled
+                // start pose, with their start velocities projected onto the loops.
+                Some(l) if l.free => {
+                    let mut qd = vec![0.0; model.joints.len()];
+                    for (j, d) in scenario.drives.iter().enumerate() {
+                        match d {
+                            Drive::Fixed => {}
+                            Drive::Prescribed(law) => qd[j] = law.eval3(0.0)?.1,
+                            Drive::Effort { v0, .. } => qd[j] = *v0,
+                        }
+                    }
+                    l.project(&model, &mut q, &mut qd, 0.0)?;
+                    for &j in &l.dependent {
+                        if let Drive::Effort { q0, v0, .. } = &mut scenario.drives[j] {
+                            (*q0, *v0) = (q[j], qd[j]);
+                        }
+                    }
                 }
+                Some(l) => {
+                    for &j in &l.dependent {
+                        scenario.drives[j] =
+                            Drive::Prescribed(crate::drive::motion::TimeFunction::constant(q[j]));
+                    }
+                }
+                None => {}
             }
             loops
         };
@@ -173,9 +194,20 @@ impl Simulation {
         let couplings = multibody_joints
             .get_multibody(multibody)
             .map_or(0, |mb| mb.couplings().len());
+        // Closures that move freely are impulse joints between their two links, solved with
+        // the multibody's own constraints by Gauss-Seidel passes.
+        let free_loops = loops.as_ref().is_some_and(|l| l.free);
+        let mut impulse_joints = ImpulseJointSet::new();
+        if let Some(l) = loops.as_ref().filter(|l| l.free) {
+            let poses = model.forward_kinematics(&start_positions(&scenario)?);
+            for c in &l.closures {
+                let data = closure_joint(c, &poses);
+                impulse_joints.insert(body[c.parent], body[c.child], data, true);
+            }
+        }
         let params = IntegrationParameters {
             dt: scenario.dt,
-            num_solver_iterations: if couplings > 1 {
+            num_solver_iterations: if couplings > 1 || free_loops {
                 COUPLED_SOLVER_ITERATIONS
             } else {
                 1
@@ -192,7 +224,7 @@ impl Simulation {
             narrow_phase: NarrowPhase::new(),
             bodies,
             colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
+            impulse_joints,
             multibody_joints,
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
@@ -230,6 +262,11 @@ impl Simulation {
             scenario,
         };
         sim.stops = Stops::new(&sim.model, &sim.scenario, &sim.dof, &sim.mb_link);
+        // Beside free loops no stop acts: a free joint that reaches its limit ends the run
+        // (`Simulation::project_loops`).
+        if free_loops {
+            sim.stops.stops.clear();
+        }
         sim.friction = Friction::new(&sim.model, &sim.scenario, &sim.dof);
         sim.actuated_free = sim.friction.dofs.iter().map(|&(j, k, _)| (j, k)).collect();
         for st in sim.stops.stops.iter().filter(|st| st.lower == st.upper) {
@@ -243,7 +280,7 @@ impl Simulation {
         }
         // Free joints beside the loops move by rapier's dynamics, the loops kinematic within;
         // the closed-chain reference checks the wrenches on that motion, not the motion.
-        if sim.loops.is_some()
+        if sim.loops.as_ref().is_some_and(|l| !l.free)
             && let Some(j) = (0..sim.model.joints.len())
                 .find(|&j| matches!(sim.scenario.drives[j], Drive::Effort { .. }))
         {
@@ -292,14 +329,7 @@ impl Simulation {
             }
         }
         // Initial joint positions (t = 0).
-        let mut q0 = vec![0.0; sim.model.joints.len()];
-        for (j, d) in sim.scenario.drives.iter().enumerate() {
-            match d {
-                Drive::Fixed => {}
-                Drive::Prescribed(law) => q0[j] = law.value(0.0)?,
-                Drive::Effort { q0: a, .. } => q0[j] = *a,
-            }
-        }
+        let q0 = start_positions(&sim.scenario)?;
         sim.kinematic_only = sim
             .scenario
             .drives
@@ -322,6 +352,57 @@ impl Simulation {
         }
         Ok(sim)
     }
+}
+
+/// Every joint's position at t = 0: the law's, or `q0`.
+fn start_positions(scenario: &Scenario) -> Result<Vec<f64>> {
+    let mut q0 = vec![0.0; scenario.drives.len()];
+    for (j, d) in scenario.drives.iter().enumerate() {
+        match d {
+            Drive::Fixed => {}
+            Drive::Prescribed(law) => q0[j] = law.value(0.0)?,
+            Drive::Effort { q0: a, .. } => q0[j] = *a,
+        }
+    }
+    Ok(q0)
+}
+
+/// A closure as a rapier impulse joint: frame 1 on the parent link at the closure frame (its
+/// X along the closure's axis), frame 2 on the child link where frame 1 is at the assembled
+/// start `poses`, and the closure's locked axes (a universal locks the rotation about the
+/// normal of its two axes, frame 1's Z, with frame 1's Y along the second axis).
+fn closure_joint(
+    c: &crate::drive::closure::Closure,
+    poses: &[Isometry3<f64>],
+) -> GenericJoint {
+    use crate::drive::closure::ClosureKind;
+    let turn = match c.kind {
+        ClosureKind::Universal => {
+            // X along the axis, Y along the second axis (seen from the parent frame).
+            let rel = (poses[c.parent] * c.frame_in_parent).inverse()
+                * (poses[c.child] * c.frame_in_child);
+            let x = c.axis.normalize();
+            let y0 = rel.rotation * c.axis2;
+            let y = (y0 - x * x.dot(&y0)).normalize();
+            let z = x.cross(&y);
+            UnitQuaternion::from_matrix(&nalgebra::Matrix3::from_columns(&[x, y, z]))
+        }
+        _ => align_x_to(&c.axis.normalize()),
+    };
+    let frame1 = c.frame_in_parent * Isometry3::from_parts(Translation3::identity(), turn);
+    let frame2 = poses[c.child].inverse() * poses[c.parent] * frame1;
+    let locked = match c.kind {
+        ClosureKind::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
+        ClosureKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+        ClosureKind::Spherical => JointAxesMask::LOCKED_SPHERICAL_AXES,
+        ClosureKind::Universal => JointAxesMask::LIN_AXES | JointAxesMask::ANG_Z,
+        ClosureKind::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+    };
+    GenericJointBuilder::new(locked)
+        .local_frame1(to_rapier_pose(&frame1))
+        .local_frame2(to_rapier_pose(&frame2))
+        .contacts_enabled(false)
+        .build()
 }
 
 /// The warning for a prescribed law that is not C¹ (see [`crate::drive::motion::TimeFunction::first_jump`]).

@@ -19,6 +19,10 @@ impl Simulation {
             }
         }
         loops.residual_now = loops.residual;
+        // Loops that move freely are rapier's (with the projection after each step).
+        if loops.free {
+            return Ok(());
+        }
         // Every other joint's rates at t_n: a prescribed joint's from its law, a free joint's
         // velocity from rapier (its acceleration does not enter the loops' relative motion).
         let (mut q, mut qd, mut qdd) = std::mem::take(&mut loops.work);
@@ -72,6 +76,76 @@ impl Simulation {
             }
         }
         loops.work = (q, qd, qdd);
+        Ok(())
+    }
+}
+
+impl Simulation {
+    /// Free loops: the state just stepped to t_{n+1} projected back onto the loops (positions,
+    /// then velocities, of the passive loop joints), written back into rapier, the drift before
+    /// it kept as the next instant's closure residual; an error where a free joint has left its
+    /// `<limit>` range (no stop acts beside free loops).
+    pub(super) fn project_loops(&mut self, t_next: f64) -> Result<()> {
+        let Some(loops) = self.loops.as_mut().filter(|l| l.free) else {
+            return Ok(());
+        };
+        let nj = self.model.joints.len();
+        let mut q = self.curr.q.clone();
+        let mut qd = vec![0.0; nj];
+        {
+            let mb = self
+                .multibody_joints
+                .get_multibody(self.multibody)
+                .expect("multibody");
+            let v = mb.generalized_velocity();
+            for (j, d) in self.scenario.drives.iter().enumerate() {
+                match (d, self.dof[j]) {
+                    (Drive::Prescribed(law), _) => qd[j] = law.eval3(t_next)?.1,
+                    (Drive::Effort { .. }, Some(k)) => qd[j] = v[k],
+                    _ => {}
+                }
+            }
+        }
+        let drift = loops.project(&self.model, &mut q, &mut qd, t_next)?;
+        loops.residual = drift;
+        for &j in &loops.free_joints {
+            let joint = &self.model.joints[j];
+            if let Some(l) = joint.limit
+                && (q[j] < l.lower || q[j] > l.upper)
+            {
+                return Err(crate::error::Error::scenario(
+                    format!("joint \"{}\"", joint.name),
+                    format!(
+                        "moves freely beside the closed loops and reaches its <limit> range [{}, {}] at t = {} s (q = {}): joint stops beside loops that move freely are not supported yet (widen the limit, or make the joint continuous, if the mechanism does not really stop there)",
+                        l.lower, l.upper, t_next, q[j]
+                    ),
+                ));
+            }
+        }
+        let mb = self
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+            .expect("multibody");
+        let mut disp = vec![0.0; mb.ndofs()];
+        for &j in &loops.dependent {
+            if let Some(k) = self.dof[j] {
+                disp[k] = q[j] - self.curr.q[j];
+            }
+        }
+        mb.apply_displacements(&disp);
+        {
+            let mut v = mb.generalized_velocity_mut();
+            for &j in &loops.dependent {
+                if let Some(k) = self.dof[j] {
+                    v[k] = qd[j];
+                }
+            }
+        }
+        mb.forward_kinematics(&self.bodies, false);
+        mb.update_rigid_bodies(&mut self.bodies, true);
+        let mut curr = std::mem::take(&mut self.curr);
+        self.read_snapshot_into(&mut curr);
+        self.curr = curr;
         Ok(())
     }
 }

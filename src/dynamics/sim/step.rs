@@ -267,7 +267,25 @@ impl Simulation {
             }
         }
         // ... replaced by the accelerations of the state at t_n (`explicit.rs`).
-        if use_pipeline {
+        // With loops that move freely, the constrained dynamics of the state (`closure::free`).
+        if let Some(loops) = self.loops.as_mut().filter(|l| l.free) {
+            let mut tau = vec![0.0; nj];
+            for &j in &loops.free_joints {
+                tau[j] = self.effort_torque[j] - self.model.joints[j].damping * self.qd[j];
+            }
+            loops
+                .free_accelerations(
+                    &self.model,
+                    &self.curr.poses,
+                    &self.qd,
+                    &mut self.qdd,
+                    &self.scenario.gravity,
+                    &self.applied,
+                    &tau,
+                    t,
+                )
+                .map_err(|e| at_step(e, n))?;
+        } else if use_pipeline {
             let torque = std::mem::take(&mut self.effort_torque);
             self.explicit_accelerations(&torque);
             self.effort_torque = torque;
@@ -308,7 +326,10 @@ impl Simulation {
             // The closures' wrenches, and the tree's pass again under them.
             if let Some(loops) = &self.loops {
                 let mut loads = self.applied.clone();
-                loops.solve_loads(
+                if loops.free {
+                    loops.free_loads(&self.curr.poses, &mut loads, &mut self.result.closures);
+                } else {
+                    loops.solve_loads(
                     &self.model,
                     &self.curr.poses,
                     &self.result.wrenches,
@@ -316,7 +337,8 @@ impl Simulation {
                     t,
                     &mut loads,
                     &mut self.result.closures,
-                )?;
+                    )?;
+                }
                 wrench::reactions(
                     &self.model,
                     &self.curr.poses,
@@ -394,6 +416,9 @@ impl Simulation {
         let mut curr = std::mem::take(&mut self.curr);
         self.read_snapshot_into(&mut curr);
         self.curr = curr;
+        if n < self.last && self.curr.q.iter().all(|v| v.is_finite()) {
+            self.project_loops(t_next).map_err(|e| at_step(e, n + 1))?;
+        }
         let next_finite = self.curr.q.iter().all(|v| v.is_finite())
             && self.curr.poses.iter().all(|p| {
                 p.translation.vector.iter().all(|v| v.is_finite())
@@ -439,4 +464,16 @@ fn record_excursion(
     excursions.resize(nj, None);
     let e = excursions[j].get_or_insert((t, beyond));
     e.1 = e.1.max(beyond);
+}
+
+/// A divergence error of the loops' solve, placed at its step.
+fn at_step(e: Error, n: usize) -> Error {
+    match e {
+        Error::Diverged { time, message, .. } => Error::Diverged {
+            step: n,
+            time,
+            message,
+        },
+        other => other,
+    }
 }
