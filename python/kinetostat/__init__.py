@@ -150,7 +150,7 @@ class Run:
     @property
     def reference(self) -> Optional[str]:
         """The kind of reference: "closed_form", "rnea", "forward_dynamics", "closed_chain",
-        or None."""
+        "closed_chain_forward" (loops that move freely), or None."""
         return self.report.get("reference")
 
     def joint(self, name: str) -> JointView:

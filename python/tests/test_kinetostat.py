@@ -304,6 +304,21 @@ def test_a_closed_chain_gives_its_closure_wrench():
     assert run.report["closures"]["mobility"]["redundant"] == 3
 
 
+def test_a_closed_chain_that_moves_freely_follows_its_reference():
+    """robots/four_bar_swing.toml: the four-bar released from rest, no driver. Its passive
+    joints carry nothing along their axes (to rounding of ~100 N pin loads: 1e-12), the reported
+    poses close the loop, and the motion follows the closed-chain forward reference (RK4) to
+    its first-order integration error: 1.05e-2 rad at dt = 1e-3 over 2 s, bounded here by
+    2e-2."""
+    sc = ks.Scenario.from_toml(str(ROBOTS / "four_bar_swing.toml"))
+    run = ks.simulate(None, sc)
+    assert run.reference == "closed_chain_forward"
+    assert run.report["closures"]["mobility"]["free_dof"] == 1
+    assert np.abs(run.actuation).max() < 1e-12
+    assert np.abs(run.q - run.reference_q).max() < 2e-2
+    assert run.report["closures"]["max_residual"] < 2e-8
+
+
 # The seed arm with a gearbox and motor on joint A (the scenario of tests/it/actuators.rs).
 ACT = dict(N=50.0, eta_d=0.9, eta_b=0.8, J=2e-6 + 1e-6, cv=1e-5, cc=1e-3, kt=0.05, R=1.5)
 

@@ -383,7 +383,7 @@ impl ClosedForward {
                 self.q[self.free[c]] -= dq[i];
             }
         }
-        if !(res <= TOL) {
+        if res.is_nan() || res > TOL {
             return Err(Error::Diverged {
                 step: self.step.unwrap_or(0),
                 time: self.t,
@@ -432,8 +432,15 @@ impl ClosedForward {
         let mut m = DMatrix::zeros(nf, nf);
         for (k, &jk) in self.free.iter().enumerate() {
             unit[jk] = 1.0;
-            self.rnea
-                .compute(model, &q, &zeros, &unit, &V3::zeros(), &[], &mut self.wrenches);
+            self.rnea.compute(
+                model,
+                &q,
+                &zeros,
+                &unit,
+                &V3::zeros(),
+                &[],
+                &mut self.wrenches,
+            );
             unit[jk] = 0.0;
             for (i, &ji) in self.free.iter().enumerate() {
                 m[(i, k)] = self.wrenches[ji].actuation;
@@ -444,8 +451,15 @@ impl ClosedForward {
         }
         let (qd, qdd) = (self.qd.clone(), self.qdd.clone());
         let applied = std::mem::take(&mut self.applied);
-        self.rnea
-            .compute(model, &q, &qd, &qdd, &self.gravity, &applied, &mut self.wrenches);
+        self.rnea.compute(
+            model,
+            &q,
+            &qd,
+            &qdd,
+            &self.gravity,
+            &applied,
+            &mut self.wrenches,
+        );
         self.applied = applied;
         let r = DVector::from_iterator(
             nf,
@@ -459,10 +473,12 @@ impl ClosedForward {
             self.rows_at(&poses, &mo).iter().map(|r| r.2),
         );
         let g = self.jacobian(model, &q);
-        let fail = || Error::Diverged {
+        let fail = || {
+            Error::Diverged {
             step: self.step.unwrap_or(0),
             time: t,
             message: "in the closed-chain forward reference (RK4, no rapier) the free joints' mass matrix is not positive definite (or not finite)".into(),
+        }
         };
         let chol = m.cholesky().ok_or_else(fail)?;
         let y = chol.solve(&g.transpose());
@@ -491,9 +507,10 @@ impl ClosedForward {
         self.step = Some(step);
         self.set_prescribed(model, self.t)?;
         self.accelerations(model, self.t)?;
-        let finite = self.free.iter().all(|&j| {
-            self.q[j].is_finite() && self.qd[j].is_finite() && self.qdd[j].is_finite()
-        });
+        let finite = self
+            .free
+            .iter()
+            .all(|&j| self.q[j].is_finite() && self.qd[j].is_finite() && self.qdd[j].is_finite());
         if !finite {
             return Err(Error::Diverged {
                 step,

@@ -2119,23 +2119,20 @@ fn bad_closure_loop_with_too_many_drivers() {
     assert_names(&msg, &["crank_joint", "rocker_joint"], &[]);
 }
 
-/// No driver on the loop: it would move freely.
+/// No driver on the loop: it moves freely (`tests/it/free_chains.rs` checks that motion), and
+/// its mobility says so: one degree of freedom, none driven.
 #[test]
-fn bad_closure_loop_without_a_driver() {
+fn a_loop_without_a_driver_moves_freely() {
     let joints = replaced(
         FB_JOINTS,
         "[joints.crank_joint]\nmotion = \"2*PI*t\"\n",
-        "[joints.crank_joint]\npassive = true\n",
+        "[joints.crank_joint]\npassive = true\nq0 = 0.5\n",
     );
-    let msg = error_of(&four_bar_with(&joints, FB_PIN));
-    let names_all = ["crank_joint", "coupler_joint", "rocker_joint"]
-        .iter()
-        .all(|j| msg.contains(j));
-    assert!(
-        msg.contains("free") || msg.contains("supported") || names_all,
-        "the message\n    {msg}\nsays neither that the loop moves freely nor names its free joints"
-    );
-    println!("ok: {msg}");
+    assert!(outcome(&four_bar_with(&joints, FB_PIN)).is_none());
+    let f = parse(&four_bar_with(&joints, FB_PIN)).unwrap();
+    let sim = Simulation::new(Arc::new(f.model), f.scenario).unwrap();
+    let m = sim.mobility().unwrap();
+    assert_eq!((m.dof, m.free_dof, m.drivers.len()), (1, 1, 0), "{m:?}");
 }
 
 /// A URDF whose `<mimic>` stands in for the loop (the four-bar's rocker made to mimic its

@@ -25,8 +25,8 @@
 //! under it gives every joint's wrench, so each passive joint carries its effort less its
 //! damping to rounding.
 
-use super::{Loops, names};
 use super::solve::{min_norm_solve, poses_into};
+use super::{Loops, names};
 use crate::dynamics::wrench::{self, AppliedLoad, JointWrench};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -38,7 +38,12 @@ impl Loops {
     /// the first in the model's joint order that leave the others determined (the rank of
     /// their columns of G at the first assembly `q` stays G's), and Newton solves the others.
     /// So a passive four-bar released with its crank at q0 starts there.
-    pub(super) fn assemble_free(&mut self, model: &Model, q: &mut [f64], guess: &[f64]) -> Result<()> {
+    pub(super) fn assemble_free(
+        &mut self,
+        model: &Model,
+        q: &mut [f64],
+        guess: &[f64],
+    ) -> Result<()> {
         let poses = model.forward_kinematics(q);
         let rank = |cols: &[usize]| -> usize {
             let g = self.jacobian(model, &poses, cols);
@@ -119,7 +124,9 @@ impl Loops {
         let free = self.free_joints.clone();
         let gf = self.jacobian(model, &poses, &free);
         let fail = || Error::scenario("closures", "the loops' velocity projection failed");
-        let chol = mass_matrix(model, &poses, &free).cholesky().ok_or_else(fail)?;
+        let chol = mass_matrix(model, &poses, &free)
+            .cholesky()
+            .ok_or_else(fail)?;
         let y = chol.solve(&gf.transpose());
         let mu = min_norm_solve(&gf * &y, &psi).ok_or_else(fail)?;
         let dv = y * mu;

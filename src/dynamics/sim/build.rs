@@ -371,10 +371,7 @@ fn start_positions(scenario: &Scenario) -> Result<Vec<f64>> {
 /// X along the closure's axis), frame 2 on the child link where frame 1 is at the assembled
 /// start `poses`, and the closure's locked axes (a universal locks the rotation about the
 /// normal of its two axes, frame 1's Z, with frame 1's Y along the second axis).
-fn closure_joint(
-    c: &crate::drive::closure::Closure,
-    poses: &[Isometry3<f64>],
-) -> GenericJoint {
+fn closure_joint(c: &crate::drive::closure::Closure, poses: &[Isometry3<f64>]) -> GenericJoint {
     use crate::drive::closure::ClosureKind;
     let turn = match c.kind {
         ClosureKind::Universal => {

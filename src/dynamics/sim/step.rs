@@ -330,13 +330,13 @@ impl Simulation {
                     loops.free_loads(&self.curr.poses, &mut loads, &mut self.result.closures);
                 } else {
                     loops.solve_loads(
-                    &self.model,
-                    &self.curr.poses,
-                    &self.result.wrenches,
-                    &self.qd,
-                    t,
-                    &mut loads,
-                    &mut self.result.closures,
+                        &self.model,
+                        &self.curr.poses,
+                        &self.result.wrenches,
+                        &self.qd,
+                        t,
+                        &mut loads,
+                        &mut self.result.closures,
                     )?;
                 }
                 wrench::reactions(

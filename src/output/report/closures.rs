@@ -91,7 +91,9 @@ pub struct ClosureSummary {
 pub struct ClosuresReport {
     /// Ranks, redundancy, drivers, dependent joints and the indeterminate components.
     pub mobility: Mobility,
-    /// The largest residual of the loop equations over the run (m or rad).
+    /// The largest residual of the loop equations over the run (m or rad). For loops that move
+    /// freely ([`Mobility::free_dof`] > 0): the closure drift, the largest residual rapier's
+    /// step leaves before the state is projected back onto the loops.
     pub max_residual: f64,
     /// Each closure over the run.
     pub closures: Vec<ClosureSummary>,
@@ -168,7 +170,7 @@ impl ClosuresReport {
         let m = &self.mobility;
         let _ = writeln!(
             s,
-            "\nclosures: {} constraint equations, {} independent ({} redundant); the loops' {} degree(s) of freedom driven by {}; passive loop joints {}; largest loop residual {} (m or rad)",
+            "\nclosures: {} constraint equations, {} independent ({} redundant); the loops' {} degree(s) of freedom driven by {}{}; passive loop joints {}; largest loop residual {} (m or rad){}",
             m.constraints,
             m.rank,
             m.redundant,
@@ -178,12 +180,22 @@ impl ClosuresReport {
             } else {
                 m.drivers.join(", ")
             },
+            if m.free_dof > 0 {
+                format!(", {} moving freely", m.free_dof)
+            } else {
+                String::new()
+            },
             if m.dependent.is_empty() {
                 "none".into()
             } else {
                 m.dependent.join(", ")
             },
-            sci(self.max_residual, 2)
+            sci(self.max_residual, 2),
+            if m.free_dof > 0 {
+                ", the drift of rapier's step before each projection back onto the loops"
+            } else {
+                ""
+            }
         );
         // A peak that prints as zero is rounding noise: its time means nothing.
         let at = |v: f64, t: f64| {
