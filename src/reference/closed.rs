@@ -75,8 +75,11 @@ impl ClosedReference {
         };
         let passive = (0..model.joints.len())
             .filter(|&j| {
+                // Passive, or a <mimic> follower the loop holds too (the closure then carries
+                // the load, as in the simulation: the mimic stands for no part).
                 model.joints[j].kind != JointKind::Fixed
-                    && matches!(scenario.drives[j], Drive::Effort { .. })
+                    && (matches!(scenario.drives[j], Drive::Effort { .. })
+                        || model.joints[j].mimic.is_some())
                     && scenario
                         .closures
                         .iter()

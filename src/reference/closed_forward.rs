@@ -199,7 +199,11 @@ impl ClosedForward {
         }
         me.set_prescribed(model, 0.0)?;
         let guess = me.q.clone();
-        me.project(model)?;
+        // A loop that cannot close is the simulation's error to report (its own assembly says
+        // why); this reference then has nothing to integrate.
+        if me.project(model).is_err() {
+            return Ok(None);
+        }
         // A free mechanism: the loops' rows leave the free loop joints some freedom.
         let g = me.jacobian(model, &me.q.clone());
         let scale = g.amax();

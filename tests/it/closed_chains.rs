@@ -2135,6 +2135,80 @@ fn a_loop_without_a_driver_moves_freely() {
     assert_eq!((m.dof, m.free_dof, m.drivers.len()), (1, 1, 0), "{m:?}");
 }
 
+/// A `<mimic>` that describes the loop's own motion, kept beside the closure: the
+/// parallelogram's elbow made to mimic the shoulder (q_elbow = −q_shoulder, which the
+/// parallelogram gives exactly with the drive lever held at 0). The run goes on, says that the
+/// closure carries the load, and every joint's and the closure's wrench is the plain run's (the
+/// same mechanism, the same passive joints) to rounding: 1e-12 of each run's largest load.
+#[test]
+fn a_consistent_mimic_kept_on_the_loop_leaves_the_load_to_the_closure() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-kept-mimic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = std::fs::read_to_string(robots().join("parallelogram_arm.urdf")).unwrap();
+    let at = urdf.find("<joint name=\"elbow\"").unwrap();
+    let end = at + urdf[at..].find("</joint>").unwrap();
+    let mut mimicked = urdf.clone();
+    mimicked.insert_str(
+        end,
+        "<mimic joint=\"shoulder\" multiplier=\"-1\" offset=\"0\"/>\n",
+    );
+    std::fs::write(dir.join("parallelogram_arm.urdf"), &mimicked).unwrap();
+    let plain = std::fs::read_to_string(robots().join("parallelogram_arm.toml")).unwrap();
+    let kept = plain.replace("[joints.elbow]\npassive = true\nq0 = -1.05\n", "");
+    assert_ne!(kept, plain);
+    let wrenches = |f: ScenarioFile| {
+        let mut sim = Simulation::new(Arc::new(f.model), f.scenario).unwrap();
+        let notes = sim.warnings();
+        let mut out: Vec<Vec<JointWrench>> = Vec::new();
+        sim.run(|r| {
+            out.push(r.wrenches.iter().chain(&r.closures).cloned().collect());
+            Ok(())
+        })
+        .unwrap();
+        (out, notes)
+    };
+    let read = |text: &str, d: &std::path::Path| {
+        ScenarioFile::parse(text, "kept.toml", Some(d), RobotSource::Files).unwrap()
+    };
+    let (a, notes) = wrenches(read(&kept, &dir));
+    let (b, _) = wrenches(read(&plain, &robots()));
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("\"elbow\" keeps its <mimic>")
+                && n.contains("the closure carries the load")),
+        "{notes:?}"
+    );
+    let scale = b
+        .iter()
+        .flatten()
+        .map(|w| w.force.norm().max(w.torque.norm()))
+        .fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(x, y)| (x.force - y.force).norm().max((x.torque - y.torque).norm()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12 * scale, "{worst:e} against {scale}");
+    // A mimic of another motion (multiplier −0.9) is refused, with the difference.
+    std::fs::write(
+        dir.join("parallelogram_arm.urdf"),
+        mimicked.replace("multiplier=\"-1\"", "multiplier=\"-0.9\""),
+    )
+    .unwrap();
+    let f = read(&kept, &dir);
+    let err = Simulation::new(Arc::new(f.model), f.scenario)
+        .err()
+        .expect("a mimic that disagrees with the loop")
+        .to_string();
+    assert!(
+        err.contains("elbow") && err.contains("disagrees") && err.contains("mimic = false"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A URDF whose `<mimic>` stands in for the loop (the four-bar's rocker made to mimic its
 /// crank, as a loop cut open and "closed" by a mimic would be): with the closure the scenario
 /// declares, keeping the mimic is refused with the key that switches it off; with

@@ -78,6 +78,22 @@ pub struct Mobility {
     pub indeterminate: Vec<Indeterminate>,
 }
 
+/// A loop joint that keeps its URDF `<mimic>`: both the closure and the mimic describe its
+/// motion. The loop solves it and carries the load (a mimic stands for no part of the
+/// mechanism); the mimic's law (its leader's, through multiplier and offset) must agree with
+/// the loop's solution to [`MIMIC_AGREEMENT`] at every instant, or the run stops.
+pub(crate) struct KeptMimic {
+    pub(crate) joint: usize,
+    pub(crate) leader: usize,
+    pub(crate) law: TimeFunction,
+    /// The largest disagreement so far (m or rad).
+    pub(crate) worst: f64,
+}
+
+/// How far a kept `<mimic>` may differ from the loop's solution (m or rad): far above the loop
+/// solve's 1e-12 and any rounding, far below any mimic that describes a different motion.
+pub const MIMIC_AGREEMENT: f64 = 1e-8;
+
 /// The loops of a run: the closures, which joints drive and follow, and the per-instant solve.
 pub(crate) struct Loops {
     pub(crate) closures: Vec<Closure>,
@@ -93,6 +109,9 @@ pub(crate) struct Loops {
     /// The loops leave degrees of freedom to their passive joints (fewer drivers than the
     /// mechanism's mobility): a closed chain that moves freely (`free.rs`).
     pub(crate) free: bool,
+    /// Loop joints that keep their `<mimic>` of a prescribed leader: the loop solves them, and
+    /// the mimic must agree.
+    pub(crate) kept_mimics: Vec<KeptMimic>,
     /// With `free`: every free joint of the tree (the loops' passive joints and any other),
     /// the unknowns of the constrained dynamics, and the closure wrenches λ of the instant.
     pub(crate) free_joints: Vec<usize>,
@@ -144,14 +163,27 @@ impl Loops {
         let on_path = kinematics::ancestry(model);
         let on_loop = crate::drive::closure::on_loops(model, &scenario.closures);
         let (mut drivers, mut dependent) = (Vec::new(), Vec::new());
+        let mut kept_mimics = Vec::new();
         let mut efforts = vec![None; nj];
         for j in (0..nj).filter(|&j| on_loop[j]) {
             let joint = &model.joints[j];
             let at = format!("closures: loop joint \"{}\"", joint.name);
+            // A follower of a prescribed leader that the loop holds too: the loop solves it,
+            // and its mimic is checked against that solution at every step.
+            if let (Some(m), Drive::Prescribed(law)) = (joint.mimic, &scenario.drives[j]) {
+                dependent.push(j);
+                kept_mimics.push(KeptMimic {
+                    joint: j,
+                    leader: m.leader,
+                    law: law.clone(),
+                    worst: 0.0,
+                });
+                continue;
+            }
             if joint.mimic.is_some() {
                 return Err(Error::scenario(
                     at,
-                    "is a <mimic> follower, and the loop's closure and the mimic would both hold it: where the mimic only stands in for the loop, switch it off with mimic = false in its [joints.NAME] table (then drive it or declare it passive); closures through mimic joints are not supported otherwise",
+                    "is a <mimic> follower of a free joint, and the loop's closure and the mimic would both hold it: where the mimic only stands in for the loop, switch it off with mimic = false in its [joints.NAME] table (then drive it or declare it passive); a mimic of a free leader on a loop is not supported",
                 ));
             }
             if scenario.actuators[j].is_some() {
@@ -218,6 +250,7 @@ impl Loops {
             efforts,
             mobility: Mobility::default(),
             free: false,
+            kept_mimics,
             free_joints: Vec::new(),
             held: Vec::new(),
             lambda: DVector::zeros(0),
@@ -279,6 +312,7 @@ impl Loops {
         if loops.free {
             loops.assemble_free(model, q, &guess)?;
         }
+        loops.check_mimics(model, q, 0.0)?;
         for &j in &loops.dependent {
             loops.q[j] = q[j];
         }
@@ -386,6 +420,50 @@ impl Loops {
                 None => (poses, gd),
             };
             self.mobility.indeterminate = self.indeterminate(model, &poses, &gd, self.m - r);
+        }
+        Ok(())
+    }
+
+    /// The note of every loop joint that keeps its `<mimic>`.
+    pub(crate) fn mimic_notes(&self, model: &Model) -> Vec<String> {
+        self.kept_mimics
+            .iter()
+            .map(|k| {
+                let closures: Vec<String> =
+                    self.closures.iter().map(|c| format!("\"{}\"", c.name)).collect();
+                format!(
+                    "joint \"{}\" keeps its <mimic> of \"{}\" and is also held by the loop of closure {}: the closure carries the load and the mimic none (a mimic stands for no part of the mechanism; with both kept, how a real one would share the load is indeterminate), and the mimic's motion is checked against the loop's at every step (to {:e} m or rad); mimic = false in [joints.{}] switches it off",
+                    model.joints[k.joint].name,
+                    model.joints[k.leader].name,
+                    closures.join(", "),
+                    MIMIC_AGREEMENT,
+                    model.joints[k.joint].name,
+                )
+            })
+            .collect()
+    }
+
+    /// Checks the kept mimics against the loop's positions `q` at `t`.
+    pub(crate) fn check_mimics(&mut self, model: &Model, q: &[f64], t: f64) -> Result<()> {
+        for k in &mut self.kept_mimics {
+            let d = (q[k.joint] - k.law.value(t)?).abs();
+            k.worst = k.worst.max(d);
+            if d.is_nan() || d > MIMIC_AGREEMENT {
+                let joint = &model.joints[k.joint];
+                return Err(Error::scenario(
+                    format!("joint \"{}\"", joint.name),
+                    format!(
+                        "keeps its <mimic> of \"{}\", which disagrees with the loop that also holds it by {d:.3e} {} at t = {t} s: the two describe different motions; where the mimic only stands in for the loop, switch it off with mimic = false in its [joints.{}] table (then drive it or declare it passive)",
+                        model.joints[k.leader].name,
+                        if joint.kind.is_rotational() {
+                            "rad"
+                        } else {
+                            "m"
+                        },
+                        joint.name,
+                    ),
+                ));
+            }
         }
         Ok(())
     }

@@ -278,6 +278,10 @@ impl Simulation {
         if let Some(w) = sim.loops.as_ref().and_then(|l| l.warning()) {
             sim.notes.push(w);
         }
+        if let Some(l) = &sim.loops {
+            let notes = l.mimic_notes(&sim.model);
+            sim.notes.extend(notes);
+        }
         // Free joints beside the loops move by rapier's dynamics, the loops kinematic within;
         // the closed-chain reference checks the wrenches on that motion, not the motion.
         if sim.loops.as_ref().is_some_and(|l| !l.free)

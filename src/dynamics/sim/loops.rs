@@ -70,6 +70,7 @@ impl Simulation {
                 }
             }
             loops.advance_positions(&self.model, &mut q, t_next)?;
+            loops.check_mimics(&self.model, &q, t_next)?;
         } else {
             for &j in &loops.dependent {
                 loops.q_next[j] = q[j];
