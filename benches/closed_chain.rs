@@ -2,7 +2,7 @@
 //! run: each example of `robots/` as given (the loop solve, the closure wrenches and the second
 //! Newton–Euler pass), and the same URDF with the closures removed and the loop's passive joints
 //! prescribed instead (a smooth law each), which is the tree's own cost. The goal is a
-//! ratio of at most 2.
+//! ratio of at most 2. Also the two examples whose loops move freely, as they are.
 
 mod common;
 
@@ -34,6 +34,16 @@ fn bench(c: &mut Criterion) {
         });
         g.bench_function(format!("{name}/tree"), |b| {
             b.iter_custom(|n| common::time_steps(&model, &tree, n, |_| {}))
+        });
+    }
+    // Loops that move freely: rapier's step with the closures as impulse joints, the
+    // projection back onto the loops and the constrained accelerations of each state (no tree
+    // without the closures moves the same way: the cost is given as it is).
+    for file in ["four_bar_swing.toml", "slider_crank_effort.toml"] {
+        let (model, free) = common::robot_scenario(file);
+        let name = file.trim_end_matches(".toml");
+        g.bench_function(format!("{name}/free"), |b| {
+            b.iter_custom(|n| common::time_steps(&model, &free, n, |_| {}))
         });
     }
     g.finish();

@@ -4,9 +4,9 @@
 //! rapier integrates them: the tree's free joints are free multibody joints, and every closure
 //! is an impulse joint between its two links (`dynamics::sim`). Its solver holds the loop to
 //! first order in dt, and an impulse joint drifts; after every step the state is projected back
-//! onto the loops ([`Loops::project`]): the positions by Newton on φ = 0 with minimum-norm steps
-//! in the passive loop joints (to 1e-12), then the velocities by the minimum-norm correction
-//! that makes G q̇ = 0. The drift before the projection is the run's closure residual.
+//! onto the loops ([`Loops::project`]): the positions by Newton on φ = 0 with steps normal to
+//! the loops in the mass metric (to 1e-12), then the velocities by the impulse that makes
+//! G q̇ = 0, in the same metric. The drift before the projection is the run's closure residual.
 //!
 //! The accelerations reported with a state are the state's own
 //! ([`Loops::free_accelerations`]): with M the mass matrix of the free joints and b their bias
@@ -85,7 +85,7 @@ impl Loops {
     }
 
     /// Projects the state (`q`, `qd`: every joint's, the drivers' exact) onto the loops, moving
-    /// the passive loop joints only; returns the largest |φ| before the projection. An error
+    /// the free joints only; returns the largest |φ| before the projection. An error
     /// where Newton cannot reach the loops (the run lost them).
     pub(crate) fn project(
         &mut self,
@@ -102,7 +102,7 @@ impl Loops {
         let drift = phi.amax();
         self.poses = poses;
         self.phi = phi;
-        let (res, iters) = self.solve_positions(model, q, false);
+        let (res, iters) = self.mass_metric_positions(model, q);
         if res.is_nan() || res > super::POSITION_TOLERANCE {
             return Err(Error::Diverged {
                 step: 0,
@@ -135,6 +135,62 @@ impl Loops {
         }
         self.residual = res;
         Ok(drift)
+    }
+
+    /// Newton on φ = 0 in the free joints of `q`, each step the one of least kinetic metric,
+    /// `δq = −M⁻¹ Gᵀ (G M⁻¹ Gᵀ)⁺ φ` (M at the first pose): the correction moves the state
+    /// normal to the loops in the mass metric, as the velocities' impulse does, so that what
+    /// rapier's step left along the loops is not changed by the projection. (A least-squares
+    /// step in plain joint coordinates moves the state along the loops by the order of the
+    /// drift at every step, an error of drift/dt over a run.) Returns the residual reached and
+    /// the iterations taken.
+    fn mass_metric_positions(&mut self, model: &Model, q: &mut [f64]) -> (f64, usize) {
+        const POLISHED: f64 = 1e-15;
+        let free = self.free_joints.clone();
+        let mut poses = Vec::new();
+        poses_into(model, q, &mut poses);
+        let Some(chol) = mass_matrix(model, &poses, &free).cholesky() else {
+            return (f64::NAN, 0);
+        };
+        let mut phi = DVector::zeros(self.m);
+        let mut prev = f64::INFINITY;
+        let mut saved: Vec<f64> = free.iter().map(|&j| q[j]).collect();
+        for it in 0..=super::MAX_NEWTON {
+            poses_into(model, q, &mut poses);
+            self.residuals(&poses, &mut phi);
+            let res = phi.amax();
+            if !res.is_finite() {
+                return (f64::INFINITY, it);
+            }
+            if prev <= super::POSITION_TOLERANCE && res >= 0.5 * prev {
+                if res > prev {
+                    for (&j, &x) in free.iter().zip(&saved) {
+                        q[j] = x;
+                    }
+                    return (prev, it);
+                }
+                return (res, it);
+            }
+            if res <= POLISHED || it == super::MAX_NEWTON {
+                return (res, it);
+            }
+            let g = self.jacobian(model, &poses, &free);
+            let y = chol.solve(&g.transpose());
+            let Some(mu) = min_norm_solve(&g * &y, &phi) else {
+                return (res, it);
+            };
+            let step = y * mu;
+            if step.iter().any(|x| !x.is_finite()) {
+                return (res, it);
+            }
+            saved.clear();
+            saved.extend(free.iter().map(|&j| q[j]));
+            for (i, &j) in free.iter().enumerate() {
+                q[j] -= step[i];
+            }
+            prev = res;
+        }
+        (prev, super::MAX_NEWTON)
     }
 
     /// The free joints' accelerations at the state (`poses`, `qd`; `qdd` holds the prescribed

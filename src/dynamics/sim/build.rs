@@ -207,8 +207,10 @@ impl Simulation {
         }
         let params = IntegrationParameters {
             dt: scenario.dt,
-            num_solver_iterations: if couplings > 1 || free_loops {
+            num_solver_iterations: if couplings > 1 {
                 COUPLED_SOLVER_ITERATIONS
+            } else if free_loops {
+                FREE_LOOP_SOLVER_ITERATIONS
             } else {
                 1
             },

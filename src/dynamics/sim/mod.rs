@@ -99,6 +99,13 @@ fn to_rapier_vec(v: &Vector3<f64>) -> Vector {
 
 /// Solver passes per step when several DoF couplings share degrees of freedom.
 pub const COUPLED_SOLVER_ITERATIONS: usize = 64;
+
+/// rapier's solver iterations for loops that move freely (their closures are impulse joints).
+/// Each is a substep of rapier's step that rebuilds the multibody's mass matrix, and the run's
+/// deviation from the reference falls with them as dt / N: on the passive four-bar at
+/// dt = 2e-3 s over 1 s, 0.29 rad with 1, 0.075 with 4, 0.019 with 16, 4.9e-3 with 64, at a
+/// cost of about 4 µs a substep there.
+pub const FREE_LOOP_SOLVER_ITERATIONS: usize = 64;
 /// The simulated motion of one joint at one instant.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct JointState {
