@@ -43,7 +43,7 @@
 
 use crate::drive::closure::{Closure, ClosureKind};
 use crate::drive::motion::TimeFunction;
-use crate::drive::scenario::{Drive, Load, LoadAxes, Scenario};
+use crate::drive::scenario::{Drive, Load, Scenario};
 use crate::dynamics::wrench::{AppliedLoad, JointWrench};
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
@@ -197,7 +197,7 @@ impl ClosedForward {
                 (me.q[j], me.qd[j]) = (*q0, *v0);
             }
         }
-        me.set_prescribed(model, 0.0)?;
+        me.set_prescribed(0.0)?;
         let guess = me.q.clone();
         // A loop that cannot close is the simulation's error to report (its own assembly says
         // why); this reference then has nothing to integrate.
@@ -236,7 +236,7 @@ impl ClosedForward {
     }
 
     /// The prescribed joints' state at `t`, from their laws (the independent evaluation).
-    fn set_prescribed(&mut self, _model: &Model, t: f64) -> Result<()> {
+    fn set_prescribed(&mut self, t: f64) -> Result<()> {
         for (j, law) in self.laws.iter().enumerate() {
             if let Some(law) = law {
                 (self.q[j], self.qd[j], self.qdd[j]) = law.eval3_independent(t)?;
@@ -399,33 +399,13 @@ impl ClosedForward {
         Ok(())
     }
 
-    /// The loads at `t` on `poses` (world axes, world points).
-    fn resolve_loads(&mut self, poses: &[Isometry3<f64>], t: f64) -> Result<()> {
-        self.applied.clear();
-        for load in &self.loads {
-            let (f, m) = load.eval_independent(t)?;
-            let pose = &poses[load.link];
-            let (force, torque) = match load.axes {
-                LoadAxes::World => (f, m),
-                LoadAxes::Link => (pose.rotation * f, pose.rotation * m),
-            };
-            self.applied.push(AppliedLoad {
-                link: load.link,
-                point: (pose * nalgebra::Point3::from(load.point)).coords,
-                force,
-                torque,
-            });
-        }
-        Ok(())
-    }
-
     /// The free joints' accelerations at time `t` and the current (q, q̇), into `qdd`.
     fn accelerations(&mut self, model: &Model, t: f64) -> Result<()> {
         let nj = self.q.len();
         let nf = self.free.len();
         let q = self.q.clone();
         let poses = self.poses(model, &q);
-        self.resolve_loads(&poses, t)?;
+        super::of_run::resolve_loads(&self.loads, &poses, t, &mut self.applied)?;
         for (j, e) in self.efforts.iter().enumerate() {
             if let Some(e) = e {
                 self.effort[j] = e.value_independent(t)?;
@@ -509,7 +489,7 @@ impl ClosedForward {
             self.t = t1;
         }
         self.step = Some(step);
-        self.set_prescribed(model, self.t)?;
+        self.set_prescribed(self.t)?;
         self.accelerations(model, self.t)?;
         let finite = self
             .free
@@ -530,10 +510,7 @@ impl ClosedForward {
         let (q0, v0) = (self.q.clone(), self.qd.clone());
         let mut kq = Vec::new();
         let mut kv = Vec::new();
-        for (stage, (c, w)) in [(0.0, 1.0), (0.5, 2.0), (0.5, 2.0), (1.0, 1.0)]
-            .into_iter()
-            .enumerate()
-        {
+        for (stage, c) in [0.0, 0.5, 0.5, 1.0].into_iter().enumerate() {
             if stage > 0 {
                 let (pq, pv): (&Vec<f64>, &Vec<f64>) = (&kq[stage - 1], &kv[stage - 1]);
                 for &j in &self.free {
@@ -542,17 +519,16 @@ impl ClosedForward {
                 }
             }
             let ts = t + c * h;
-            self.set_prescribed(model, ts)?;
+            self.set_prescribed(ts)?;
             self.accelerations(model, ts)?;
             kq.push(self.qd.clone());
             kv.push(self.qdd.clone());
-            let _ = w;
         }
         for &j in &self.free {
             self.q[j] = q0[j] + h / 6.0 * (kq[0][j] + 2.0 * kq[1][j] + 2.0 * kq[2][j] + kq[3][j]);
             self.qd[j] = v0[j] + h / 6.0 * (kv[0][j] + 2.0 * kv[1][j] + 2.0 * kv[2][j] + kv[3][j]);
         }
-        self.set_prescribed(model, t + h)?;
+        self.set_prescribed(t + h)?;
         self.project(model)
     }
 }

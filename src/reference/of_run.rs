@@ -275,24 +275,7 @@ impl Reference {
 
     /// The loads on the reference's own link poses at `t` (after [`Rnea::motion`]).
     fn resolve_loads(&mut self, t: f64) -> Result<()> {
-        self.applied.clear();
-        let poses = self.rnea.link_poses();
-        for load in &self.loads {
-            let (f, m) = load.eval_independent(t)?;
-            let pose = &poses[load.link];
-            let r = pose.rotation.to_rotation_matrix();
-            let (force, torque) = match load.axes {
-                LoadAxes::World => (f, m),
-                LoadAxes::Link => (r * f, r * m),
-            };
-            self.applied.push(AppliedLoad {
-                link: load.link,
-                point: pose.translation.vector + r * load.point,
-                force,
-                torque,
-            });
-        }
-        Ok(())
+        resolve_loads(&self.loads, self.rnea.link_poses(), t, &mut self.applied)
     }
 
     /// The loads as the Newton–Euler reference resolved them at the last instant computed
@@ -335,4 +318,32 @@ impl Reference {
     pub fn lagrange(&self) -> Option<(f64, f64)> {
         self.lagrange
     }
+}
+
+/// `loads` at `t` on the reference's own link `poses`, into `out` (world axes, world point):
+/// the scenario's expressions evaluated by the independent path, turned from link axes and
+/// placed at their point by those poses.
+pub(super) fn resolve_loads(
+    loads: &[Load],
+    poses: &[nalgebra::Isometry3<f64>],
+    t: f64,
+    out: &mut Vec<AppliedLoad>,
+) -> Result<()> {
+    out.clear();
+    for load in loads {
+        let (f, m) = load.eval_independent(t)?;
+        let pose = &poses[load.link];
+        let r = pose.rotation.to_rotation_matrix();
+        let (force, torque) = match load.axes {
+            LoadAxes::World => (f, m),
+            LoadAxes::Link => (r * f, r * m),
+        };
+        out.push(AppliedLoad {
+            link: load.link,
+            point: pose.translation.vector + r * load.point,
+            force,
+            torque,
+        });
+    }
+    Ok(())
 }

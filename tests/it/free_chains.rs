@@ -300,3 +300,37 @@ fn free_loops_refuse_what_they_do_not_cover() {
     assert!(e.contains("actuator") && e.contains("crank_joint"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The four-bar on a cart that slides freely along X: a free joint beside the free loop, which
+/// the loop's projection moves too (the mass metric couples the cart to the linkage: an impulse
+/// on the loop pushes the cart). Its motion converges to the reference at first order like the
+/// linkage's, and the cart joint carries nothing along its axis.
+#[test]
+fn a_free_joint_beside_the_free_loop_follows_the_reference() {
+    let dir = std::env::temp_dir().join(format!("kinetostat-free-cart-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = std::fs::read_to_string(robots().join("four_bar.urdf"))
+        .unwrap()
+        .replace(
+            "<link name=\"world\"/>",
+            "<link name=\"ground\"/>\n  <joint name=\"cart_joint\" type=\"prismatic\">\n    <parent link=\"ground\"/>\n    <child link=\"world\"/>\n    <axis xyz=\"1 0 0\"/>\n    <limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"100\"/>\n  </joint>\n  <link name=\"world\">\n    <inertial>\n      <mass value=\"2.0\"/>\n      <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/>\n    </inertial>\n  </link>",
+        );
+    assert!(urdf.contains("cart_joint"));
+    std::fs::write(dir.join("four_bar.urdf"), urdf).unwrap();
+    let text = swing().replace(
+        "robot = \"four_bar.urdf\"",
+        &format!("robot = \"{}\"", dir.join("four_bar.urdf").display()),
+    ) + "\n[joints.cart_joint]\npassive = true\n";
+    let runs: Vec<Measures> = [2e-3, 1e-3, 5e-4]
+        .iter()
+        .map(|&dt| measure(&text, dt, 1.0, &[]))
+        .collect();
+    let _ = std::fs::remove_dir_all(&dir);
+    let pos: Vec<f64> = runs.iter().map(|m| m.position).collect();
+    assert_ratio("position vs the reference", &pos, (1.8, 2.2));
+    for m in &runs {
+        assert!(m.gap < 1e-12 && m.acc0 < 1e-12 * m.acc0_scale, "{m:?}");
+        assert!(m.actuation < 1e-12 * m.load_scale, "{m:?}");
+        assert!(m.power < 1e-10 * m.power_scale, "{m:?}");
+    }
+}

@@ -30,7 +30,7 @@ use super::{Loops, names};
 use crate::dynamics::wrench::{self, AppliedLoad, JointWrench};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Isometry3, Vector3};
 
 impl Loops {
     /// The start pose of loops that move freely, assembled again from the start `guess` (every
@@ -100,9 +100,17 @@ impl Loops {
         poses_into(model, q, &mut poses);
         self.residuals(&poses, &mut phi);
         let drift = phi.amax();
+        // One metric for both corrections: M at the pose before them, factored once (any
+        // positive definite metric makes φ = 0 and G q̇ = 0 exactly; this one differs from M
+        // at the projected pose by the drift's order).
+        let free = self.free_joints.clone();
+        let fail = || Error::scenario("closures", "the loops' projection failed");
+        let chol = mass_matrix(model, &poses, &free)
+            .cholesky()
+            .ok_or_else(fail)?;
         self.poses = poses;
         self.phi = phi;
-        let (res, iters) = self.mass_metric_positions(model, q);
+        let (res, iters) = self.mass_metric_positions(model, q, &chol);
         if res.is_nan() || res > super::POSITION_TOLERANCE {
             return Err(Error::Diverged {
                 step: 0,
@@ -121,12 +129,12 @@ impl Loops {
         let g = self.jacobian(model, &poses, &all);
         let v = DVector::from_iterator(all.len(), all.iter().map(|&j| qd[j]));
         let psi = &g * v;
-        let free = self.free_joints.clone();
-        let gf = self.jacobian(model, &poses, &free);
-        let fail = || Error::scenario("closures", "the loops' velocity projection failed");
-        let chol = mass_matrix(model, &poses, &free)
-            .cholesky()
-            .ok_or_else(fail)?;
+        // G_f: the free joints' columns of G (every free joint moves: none is fixed).
+        let cols: Vec<usize> = free
+            .iter()
+            .map(|j| all.binary_search(j).expect("a free joint moves"))
+            .collect();
+        let gf = g.select_columns(&cols);
         let y = chol.solve(&gf.transpose());
         let mu = min_norm_solve(&gf * &y, &psi).ok_or_else(fail)?;
         let dv = y * mu;
@@ -138,20 +146,21 @@ impl Loops {
     }
 
     /// Newton on φ = 0 in the free joints of `q`, each step the one of least kinetic metric,
-    /// `δq = −M⁻¹ Gᵀ (G M⁻¹ Gᵀ)⁺ φ` (M at the first pose): the correction moves the state
+    /// `δq = −M⁻¹ Gᵀ (G M⁻¹ Gᵀ)⁺ φ` (`chol`: M at the first pose, factored): the correction moves the state
     /// normal to the loops in the mass metric, as the velocities' impulse does, so that what
     /// rapier's step left along the loops is not changed by the projection. (A least-squares
     /// step in plain joint coordinates moves the state along the loops by the order of the
     /// drift at every step, an error of drift/dt over a run.) Returns the residual reached and
     /// the iterations taken.
-    fn mass_metric_positions(&mut self, model: &Model, q: &mut [f64]) -> (f64, usize) {
+    fn mass_metric_positions(
+        &mut self,
+        model: &Model,
+        q: &mut [f64],
+        chol: &Cholesky<f64, Dyn>,
+    ) -> (f64, usize) {
         const POLISHED: f64 = 1e-15;
         let free = self.free_joints.clone();
         let mut poses = Vec::new();
-        poses_into(model, q, &mut poses);
-        let Some(chol) = mass_matrix(model, &poses, &free).cholesky() else {
-            return (f64::NAN, 0);
-        };
         let mut phi = DVector::zeros(self.m);
         let mut prev = f64::INFINITY;
         let mut saved: Vec<f64> = free.iter().map(|&j| q[j]).collect();

@@ -86,8 +86,6 @@ pub(crate) struct KeptMimic {
     pub(crate) joint: usize,
     pub(crate) leader: usize,
     pub(crate) law: TimeFunction,
-    /// The largest disagreement so far (m or rad).
-    pub(crate) worst: f64,
 }
 
 /// How far a kept `<mimic>` may differ from the loop's solution (m or rad): far above the loop
@@ -144,6 +142,18 @@ pub(crate) struct Loops {
     pub(crate) work: (Vec<f64>, Vec<f64>, Vec<f64>),
 }
 
+/// The rank of `g`: its singular values above [`RANK_TOLERANCE`] of the largest.
+fn rank(g: &DMatrix<f64>) -> usize {
+    if g.ncols() == 0 || g.nrows() == 0 {
+        return 0;
+    }
+    let s = g.clone().svd(false, false).singular_values;
+    let top = s.max();
+    s.iter()
+        .filter(|&&x| x > RANK_TOLERANCE * top.max(1e-300))
+        .count()
+}
+
 fn names(model: &Model, js: &[usize]) -> String {
     js.iter()
         .map(|&j| format!("\"{}\"", model.joints[j].name))
@@ -176,7 +186,6 @@ impl Loops {
                     joint: j,
                     leader: m.leader,
                     law: law.clone(),
-                    worst: 0.0,
                 });
                 continue;
             }
@@ -334,16 +343,6 @@ impl Loops {
             .chain(&self.dependent)
             .copied()
             .collect();
-        let rank = |g: &DMatrix<f64>| {
-            if g.ncols() == 0 || g.nrows() == 0 {
-                return 0;
-            }
-            let s = g.clone().svd(false, false).singular_values;
-            let top = s.max();
-            s.iter()
-                .filter(|&&x| x > RANK_TOLERANCE * top.max(1e-300))
-                .count()
-        };
         let g = self.jacobian(model, &poses, &all);
         let gd = self.jacobian(model, &poses, &self.dependent);
         let (mut r, mut rd) = (rank(&g), rank(&gd));
@@ -444,10 +443,9 @@ impl Loops {
     }
 
     /// Checks the kept mimics against the loop's positions `q` at `t`.
-    pub(crate) fn check_mimics(&mut self, model: &Model, q: &[f64], t: f64) -> Result<()> {
-        for k in &mut self.kept_mimics {
+    pub(crate) fn check_mimics(&self, model: &Model, q: &[f64], t: f64) -> Result<()> {
+        for k in &self.kept_mimics {
             let d = (q[k.joint] - k.law.value(t)?).abs();
-            k.worst = k.worst.max(d);
             if d.is_nan() || d > MIMIC_AGREEMENT {
                 let joint = &model.joints[k.joint];
                 return Err(Error::scenario(

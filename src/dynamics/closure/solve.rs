@@ -161,9 +161,9 @@ impl Loops {
                 outcome = (res, it);
                 break;
             }
-            // Assembling, or on loops that move freely (more passive joints than independent
+            // Assembling (loops that move freely included: more passive joints than independent
             // constraints): the minimum-norm Newton step, from the SVD.
-            let step = if !quasi || self.free {
+            let step = if !quasi {
                 let g = self.jacobian(model, &poses, &self.dependent);
                 min_norm_solve(g, &phi)
             } else {

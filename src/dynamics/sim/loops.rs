@@ -83,7 +83,7 @@ impl Simulation {
 
 impl Simulation {
     /// Free loops: the state just stepped to t_{n+1} projected back onto the loops (positions,
-    /// then velocities, of the passive loop joints), written back into rapier, the drift before
+    /// then velocities, of the free joints), written back into rapier, the drift before
     /// it kept as the next instant's closure residual; an error where a free joint has left its
     /// `<limit>` range (no stop acts beside free loops).
     pub(super) fn project_loops(&mut self, t_next: f64) -> Result<()> {
@@ -127,8 +127,10 @@ impl Simulation {
             .multibody_joints
             .get_multibody_mut(self.multibody)
             .expect("multibody");
+        // Every free joint: the mass metric moves those beside the loops too (an impulse on the
+        // loop pushes what carries it).
         let mut disp = vec![0.0; mb.ndofs()];
-        for &j in &loops.dependent {
+        for &j in &loops.free_joints {
             if let Some(k) = self.dof[j] {
                 disp[k] = q[j] - self.curr.q[j];
             }
@@ -136,7 +138,7 @@ impl Simulation {
         mb.apply_displacements(&disp);
         {
             let mut v = mb.generalized_velocity_mut();
-            for &j in &loops.dependent {
+            for &j in &loops.free_joints {
                 if let Some(k) = self.dof[j] {
                     v[k] = qd[j];
                 }
