@@ -5,6 +5,7 @@
 //! The expected phrases are the messages of `src/model/`, `src/drive/motion.rs`, `src/drive/scenario.rs`
 //! and `src/output/report.rs`, in the shapes `src/error.rs` gives them: they are the crate's contract.
 
+use crate::common::panic_text;
 use kinetostat::drive::motion::TimeFunction;
 use kinetostat::model::{InertiaPolicy, LoadOptions, Model};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -15,17 +16,6 @@ const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/bad-input");
 
 fn bad_input(file: &str) -> PathBuf {
     Path::new(DIR).join(file)
-}
-
-/// The text of a panic payload.
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(non-text panic payload)".to_string()
-    }
 }
 
 /// The substrings of `expected` that `message` lacks.

@@ -9,6 +9,7 @@
 //! `src/run/scenario_file.rs`, `src/drive/scenario.rs`, `src/drive/motion.rs`, `src/drive/table.rs`, `src/model/` and
 //! `src/dynamics/sim.rs`, in the shapes `src/error.rs` gives them.
 
+use crate::common::panic_text;
 use kinetostat::output::report::RunReport;
 use kinetostat::run;
 use kinetostat::run::scenario_file::ScenarioFile;
@@ -52,17 +53,6 @@ struct Case {
     names: &'static str,
     /// Substrings the message must contain besides the file name.
     expected: &'static [&'static str],
-}
-
-/// The text of a panic payload.
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(non-text panic payload)".to_string()
-    }
 }
 
 /// The substrings of `expected` that `message` lacks.

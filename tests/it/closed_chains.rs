@@ -53,6 +53,8 @@
 //! origins ([`link_motions`], checked against finite differences of the poses).
 
 use crate::common::link_energy::{energies, energy_rates, link_motions};
+use crate::common::loops::loop_gap;
+use crate::common::panic_text;
 use kinetostat::dynamics::sim::Simulation;
 use kinetostat::dynamics::wrench::JointWrench;
 use kinetostat::model::{JointKind, Model};
@@ -90,8 +92,10 @@ const POS_TOL: f64 = 1e-10;
 /// Newton's last, quadratically converging iteration lands at rounding (~1e-15 rad).
 const TOOL_LEVEL_TOL: f64 = 1e-12;
 
-/// The closures' position residual the simulator reports, against its stated convergence of
-/// Newton on the loop equations (issue 22, point 2).
+/// The closures' gap at the reported positions (the distance between each closure's two frame
+/// origins by the model's forward kinematics, m), against the stated convergence of Newton on
+/// the loop equations (issue 22, point 2: 1e-12 in the residual, whose force rows are that
+/// distance's components).
 const RESIDUAL_TOL: f64 = 1e-12;
 
 fn robots() -> PathBuf {
@@ -828,7 +832,8 @@ struct Step {
     wrenches: Vec<JointWrench>,
     closures: Vec<JointWrench>,
     poses: Vec<Isometry3<f64>>,
-    residual: f64,
+    /// The closures' gap at `q`, by the model's forward kinematics ([`loop_gap`]).
+    gap: f64,
 }
 
 /// The mobility report, copied out of the simulation.
@@ -872,6 +877,7 @@ fn simulate(f: ScenarioFile) -> Run {
     let model = Arc::new(f.model);
     let gravity = f.scenario.gravity;
     let closures = f.scenario.closures.iter().map(|c| c.name.clone()).collect();
+    let defs = f.scenario.closures.clone();
     let mut sim = Simulation::new(model.clone(), f.scenario).unwrap_or_else(|e| panic!("{e}"));
     let mut steps = Vec::new();
     sim.run(|r| {
@@ -883,7 +889,11 @@ fn simulate(f: ScenarioFile) -> Run {
             wrenches: r.wrenches.clone(),
             closures: r.closures.clone(),
             poses: r.link_poses.clone(),
-            residual: r.closure_residual,
+            gap: loop_gap(
+                &model,
+                &defs,
+                &r.joints.iter().map(|j| j.position).collect::<Vec<_>>(),
+            ),
         });
         Ok(())
     })
@@ -1094,7 +1104,12 @@ fn check_states(c: &mut Compare, run: &Run, s: &Step, states: &[(&str, (f64, f64
 /// `Σ_drivers actuation q̇ = d(T + V)/dt`, relative to the largest of its three terms over the
 /// run.
 fn check_common(c: &mut Compare, run: &Run, s: &Step, drivers: &[&str], closures: &[(&str, &str)]) {
-    c.absolute("closure residual (m or rad)", s.t, s.residual, RESIDUAL_TOL);
+    c.absolute(
+        "closure gap by forward kinematics (m)",
+        s.t,
+        s.gap,
+        RESIDUAL_TOL,
+    );
     let fk = run.model.forward_kinematics(&s.q);
     let pose_err = fk
         .iter()
@@ -1922,17 +1937,6 @@ fn parallelogram_arm_with_a_moving_elbow_drive() {
 // ---------------------------------------------------------------------------------------------
 // Bad input.
 
-/// The text of a panic payload.
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "(non-text panic payload)".to_string()
-    }
-}
-
 /// Reads the scenario, builds the simulation and runs it: the first error's message, or None if
 /// all of it succeeds. (The faults of the declaration show when the file is read; those of the
 /// loop's assembly and mobility may show when the simulation is built: either is accepted.)
@@ -2019,7 +2023,7 @@ fn bad_closure_unknown_link() {
 #[test]
 fn bad_closure_between_a_link_and_itself() {
     let msg = error_of(&wrist_pin_with("child = \"piston\"", "child = \"rod\""));
-    assert_names(&msg, &["wrist_pin", "rod"], &["child", "parent"]);
+    assert_names(&msg, &["wrist_pin", "\"rod\"", "itself"], &[]);
 }
 
 #[test]
@@ -2028,7 +2032,7 @@ fn bad_closure_between_links_a_tree_joint_joins() {
         "parent = \"rod\"\nparent_xyz = [0.2, 0.0, 0.0]\nchild = \"piston\"",
         "parent = \"crank\"\nparent_xyz = [0.05, 0.0, 0.02]\nchild = \"rod\"",
     ));
-    assert_names(&msg, &["wrist_pin"], &["rod_joint", "child", "parent"]);
+    assert_names(&msg, &["wrist_pin", "rod_joint", "already joined"], &[]);
 }
 
 #[test]
@@ -2078,14 +2082,10 @@ fn bad_closure_name_of_a_joint_or_twice() {
         "name = \"wrist_pin\"",
         "name = \"rod_joint\"",
     ));
-    assert_names(&msg, &["rod_joint"], &["name", "unique", "already"]);
+    assert_names(&msg, &["rod_joint", "already a joint"], &[]);
     let twice = WRIST_PIN.to_string() + WRIST_PIN;
     let msg = error_of(&slider_crank_with(&twice));
-    assert_names(
-        &msg,
-        &["wrist_pin"],
-        &["name", "unique", "twice", "already"],
-    );
+    assert_names(&msg, &["wrist_pin", "same name"], &[]);
 }
 
 /// A coupler of 0.03 m between the crank pin and a rocker of 0.25 m whose pivots are 0.2 m apart
@@ -2100,11 +2100,18 @@ fn bad_closure_loop_that_cannot_assemble() {
     );
     let msg = error_of(&four_bar_with(FB_JOINTS, &pin));
     assert_names(&msg, &["coupler_rocker", "assemble"], &[]);
-    // It gives the residual: a number beyond the file's own (a decimal fraction or exponent).
-    let decimal = |w: &[u8]| w[0].is_ascii_digit() && w[1] == b'.' && w[2].is_ascii_digit();
-    let exponent = |w: &[u8]| w[0].is_ascii_digit() && w[1] == b'e' && w[2] == b'-';
-    let has_number = msg.as_bytes().windows(3).any(|w| decimal(w) || exponent(w));
-    assert!(has_number, "no residual in: {msg}");
+    // It gives the residual, of the gap's order: the largest component of a gap of at least
+    // 0.02 m is at least 0.02 / √3 m.
+    let residual: f64 = msg
+        .split("residual of ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no residual in: {msg}"));
+    assert!(
+        residual >= 0.02 / 3f64.sqrt(),
+        "residual {residual} in: {msg}"
+    );
 }
 
 /// The crank and the rocker both prescribed: one degree of freedom, two drivers.

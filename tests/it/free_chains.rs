@@ -25,11 +25,10 @@
 //!   dt = 1e-3 s over the swing of 1 s).
 
 use crate::common::link_energy::{energies, energy_rates, link_motions};
-use kinetostat::dynamics::sim::{Simulation, StepResult};
-use kinetostat::model::Model;
+use crate::common::loops::loop_gap;
+use kinetostat::dynamics::sim::Simulation;
 use kinetostat::reference::{Reference, ReferenceKind};
 use kinetostat::run::scenario_file::{RobotSource, ScenarioFile};
-use nalgebra::Point3;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -61,22 +60,9 @@ struct Measures {
     /// At t = 0 (the same state): the largest |q̈_sim − q̈_ref|, and the largest |q̈|.
     acc0: f64,
     acc0_scale: f64,
-}
-
-/// The points of each closure's two frames at the reported poses, by the model's forward
-/// kinematics (not the run's poses): the closure's gap.
-fn loop_gap(model: &Model, f: &ScenarioFile, r: &StepResult) -> f64 {
-    let q: Vec<f64> = r.joints.iter().map(|s| s.position).collect();
-    let poses = model.forward_kinematics(&q);
-    f.scenario
-        .closures
-        .iter()
-        .map(|c| {
-            let a = poses[c.parent] * (c.frame_in_parent * Point3::origin());
-            let b = poses[c.child] * (c.frame_in_child * Point3::origin());
-            (a - b).norm()
-        })
-        .fold(0.0, f64::max)
+    /// Every joint's position at the last instant: the run's and the reference's.
+    last: Vec<f64>,
+    last_ref: Vec<f64>,
 }
 
 fn measure(text: &str, dt: f64, duration: f64, efforts: &[(&str, f64)]) -> Measures {
@@ -139,7 +125,7 @@ fn measure(text: &str, dt: f64, duration: f64, efforts: &[(&str, f64)]) -> Measu
         m.energy0 = e0v;
         m.energy_sim = m.energy_sim.max((e - e0v).abs());
         m.drift = m.drift.max(r.closure_residual);
-        m.gap = m.gap.max(loop_gap(&model, &f, r));
+        m.gap = m.gap.max(loop_gap(&model, &f.scenario.closures, &q));
         for (j, w) in r.wrenches.iter().enumerate() {
             m.actuation = m.actuation.max((w.actuation - effort[j]).abs());
             m.load_scale = m.load_scale.max(w.force.norm()).max(w.torque.norm());
@@ -154,6 +140,8 @@ fn measure(text: &str, dt: f64, duration: f64, efforts: &[(&str, f64)]) -> Measu
             }
         }
         let rq: Vec<f64> = rm.iter().map(|s| s.position).collect();
+        m.last.clone_from(&q);
+        m.last_ref.clone_from(&rq);
         let rqd: Vec<f64> = rm.iter().map(|s| s.velocity).collect();
         let rqdd: Vec<f64> = rm.iter().map(|s| s.acceleration).collect();
         let (rt, rv) = energies(&model, &link_motions(&model, &rq, &rqd, &rqdd), &g);
@@ -247,10 +235,27 @@ fn spherical_closure_swings_like_the_revolute() {
     let m = measure(&text, 1e-3, 0.5, &[]);
     assert!(m.gap < 1e-12 && m.power < 1e-10 * m.power_scale, "{m:?}");
     let revolute = measure(&swing(), 1e-3, 0.5, &[]);
-    // Same order of deviation from the reference (the motion is the same mechanism's).
+    let apart = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    // The two references, each integrating its own constraint rows, give one motion to their
+    // RK4 error (~1e-9 rad here; measured: the same to the last bit, the moment rows' columns
+    // being zero in the plane).
+    let refs = apart(&m.last_ref, &revolute.last_ref);
     assert!(
-        m.position < 2.0 * revolute.position + 1e-9,
-        "{m:?} {revolute:?}"
+        refs < 1e-8,
+        "references apart by {refs:e}: {m:?} {revolute:?}"
+    );
+    // The two runs give one motion to a tenth of their first-order deviation from the reference
+    // (measured: 1.3e-5 rad apart against a deviation of 4.5e-4 rad over 0.5 s at dt = 1e-3 s;
+    // rapier's solve of the two impulse joints differs, the physics does not).
+    let runs = apart(&m.last, &revolute.last);
+    assert!(
+        runs < 0.1 * revolute.position.max(1e-12) + 1e-9,
+        "runs apart by {runs:e}: {m:?} {revolute:?}"
     );
 }
 

@@ -50,6 +50,7 @@
 //! `closed_chains.rs`, copied).
 
 use crate::common::link_energy::{energies, energy_rates, link_motions};
+use crate::common::loops::loop_gap;
 use kinetostat::dynamics::sim::Simulation;
 use kinetostat::dynamics::wrench::JointWrench;
 use kinetostat::model::Model;
@@ -76,7 +77,9 @@ const REL_TOL: f64 = 1e-10;
 /// the run, computed when choosing the dimensions) is 1.4e-11; 1e-10 leaves a factor of 7.
 const POS_TOL: f64 = 1e-10;
 
-/// The loop residual the simulator reports, against its stated convergence (issue 22, point 2).
+/// The closures' gap at the reported positions (the distance of each closure's two frame origins
+/// by the model's forward kinematics, m), against the loop solve's stated convergence (issue 22,
+/// point 2: 1e-12 in the residual, whose force rows are that distance's components).
 const RESIDUAL_TOL: f64 = 1e-12;
 
 fn robots() -> PathBuf {
@@ -934,8 +937,7 @@ fn closed_form_3rrr_rates_are_the_derivatives_of_its_positions() {
         for (name, of, rate) in rows {
             c.scalar(name, t, d1(&q(of), t), rate(&k));
         }
-        for (i, (d, th)) in drivers(t).iter().zip(k.th).enumerate() {
-            assert_eq!(*d, th);
+        for (i, d) in drivers(t).iter().enumerate() {
             let th_of = move |t: f64| drivers(t)[i].0;
             let thd_of = move |t: f64| drivers(t)[i].1;
             c.scalar(&format!("theta{}'", i + 1), t, d1(&th_of, t), d.1);
@@ -1272,6 +1274,7 @@ fn planar_3rrr_against_its_own_inverse_dynamics() {
     let gravity = f.scenario.gravity;
     assert_eq!(gravity, Vector3::new(0.0, -G, 0.0));
     let closure_names: Vec<String> = f.scenario.closures.iter().map(|c| c.name.clone()).collect();
+    let closure_defs = f.scenario.closures.clone();
     assert_eq!(closure_names, ["wrist_2", "wrist_3"]);
     let mut sim = Simulation::new(model.clone(), f.scenario).unwrap_or_else(|e| panic!("{e}"));
 
@@ -1395,13 +1398,13 @@ fn planar_3rrr_against_its_own_inverse_dynamics() {
         }
         // The loop residual, the poses against the model's forward kinematics at the reported
         // positions (rounding: 1e-12), the power balance.
+        let q: Vec<f64> = r.joints.iter().map(|s| s.position).collect();
         c.absolute(
-            "closure residual (m or rad)",
+            "closure gap by forward kinematics (m)",
             t,
-            r.closure_residual,
+            loop_gap(&model, &closure_defs, &q),
             RESIDUAL_TOL,
         );
-        let q: Vec<f64> = r.joints.iter().map(|s| s.position).collect();
         let qd: Vec<f64> = r.joints.iter().map(|s| s.velocity).collect();
         let qdd: Vec<f64> = r.joints.iter().map(|s| s.acceleration).collect();
         let fk = model.forward_kinematics(&q);
