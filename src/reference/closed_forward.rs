@@ -205,7 +205,8 @@ impl ClosedForward {
             return Ok(None);
         }
         // A free mechanism: the loops' rows leave the free loop joints some freedom.
-        let g = me.jacobian(model, &me.q.clone());
+        let poses = me.poses(model, &me.q.clone());
+        let g = me.jacobian(model, &poses);
         let scale = g.amax();
         let on_loop: Vec<usize> = (0..me.free.len())
             .filter(|&i| g.column(i).amax() > 1e-9 * scale)
@@ -324,18 +325,17 @@ impl ClosedForward {
         self.rnea.link_poses().to_vec()
     }
 
-    /// G's columns of the free joints at `q` (rows × free).
-    fn jacobian(&mut self, model: &Model, q: &[f64]) -> DMatrix<f64> {
-        let poses = self.poses(model, q);
-        let nj = q.len();
+    /// G's columns of the free joints at the link `poses` (rows × free).
+    fn jacobian(&self, model: &Model, poses: &[Isometry3<f64>]) -> DMatrix<f64> {
+        let nj = model.joints.len();
         let mut g = DMatrix::zeros(self.rows.len(), self.free.len());
         let zeros = vec![0.0; nj];
         let mut unit = vec![0.0; nj];
         for (k, &j) in self.free.iter().enumerate() {
             unit[j] = 1.0;
-            let m = Self::motions(model, &poses, &unit, &zeros);
+            let m = Self::motions(model, poses, &unit, &zeros);
             unit[j] = 0.0;
-            for (i, r) in self.rows_at(&poses, &m).iter().enumerate() {
+            for (i, r) in self.rows_at(poses, &m).iter().enumerate() {
                 g[(i, k)] = r.1;
             }
         }
@@ -355,7 +355,7 @@ impl ClosedForward {
             self.rows.len(),
             self.rows_at(&poses, &m).iter().map(|r| r.1),
         );
-        let g = self.jacobian(model, &q);
+        let g = self.jacobian(model, &poses);
         let dv = pinv_solve(g, &psi)?;
         for (i, &j) in self.free.iter().enumerate() {
             self.qd[j] -= dv[i];
@@ -380,7 +380,7 @@ impl ClosedForward {
             if res <= TOL {
                 break;
             }
-            let g = self.jacobian(model, &q);
+            let g = self.jacobian(model, &poses);
             let g = DMatrix::from_fn(g.nrows(), cols.len(), |r, c| g[(r, cols[c])]);
             let dq = pinv_solve(g, &phi)?;
             for (i, &c) in cols.iter().enumerate() {
@@ -456,7 +456,7 @@ impl ClosedForward {
             self.rows.len(),
             self.rows_at(&poses, &mo).iter().map(|r| r.2),
         );
-        let g = self.jacobian(model, &q);
+        let g = self.jacobian(model, &poses);
         let fail = || {
             Error::Diverged {
             step: self.step.unwrap_or(0),

@@ -204,8 +204,8 @@ impl Loops {
 
     /// The free joints' accelerations at the state (`poses`, `qd`; `qdd` holds the prescribed
     /// joints' accelerations), written into `qdd`, and the closures' wrenches λ kept for
-    /// [`Loops::solve_loads`]. `tau[j]` is the effort acting on free joint j besides its
-    /// links' inertia (its applied effort less its damping).
+    /// [`Loops::free_loads`]. `effort[j]` is the effort applied on free joint j (its URDF
+    /// damping acts besides).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn free_accelerations(
         &mut self,
@@ -215,7 +215,7 @@ impl Loops {
         qdd: &mut [f64],
         gravity: &Vector3<f64>,
         applied: &[AppliedLoad],
-        tau: &[f64],
+        effort: &[f64],
         t: f64,
     ) -> Result<()> {
         let free = self.free_joints.clone();
@@ -229,7 +229,11 @@ impl Loops {
         }
         wrench::link_motions(model, poses, qd, qdd, &mut motions);
         wrench::reactions(model, poses, &motions, gravity, applied, &mut out);
-        let r = DVector::from_iterator(nf, free.iter().map(|&j| tau[j] - out[j].actuation));
+        let r = DVector::from_iterator(
+            nf,
+            free.iter()
+                .map(|&j| effort[j] - model.joints[j].damping * qd[j] - out[j].actuation),
+        );
         let gamma = self.gamma(model, poses, qd, qdd);
         let g = self.jacobian(model, poses, &free);
         let fail = |what: &str| Error::Diverged {

@@ -269,10 +269,6 @@ impl Simulation {
         // ... replaced by the accelerations of the state at t_n (`explicit.rs`).
         // With loops that move freely, the constrained dynamics of the state (`closure::free`).
         if let Some(loops) = self.loops.as_mut().filter(|l| l.free) {
-            let mut tau = vec![0.0; nj];
-            for &j in &loops.free_joints {
-                tau[j] = self.effort_torque[j] - self.model.joints[j].damping * self.qd[j];
-            }
             loops
                 .free_accelerations(
                     &self.model,
@@ -281,7 +277,7 @@ impl Simulation {
                     &mut self.qdd,
                     &self.scenario.gravity,
                     &self.applied,
-                    &tau,
+                    &self.effort_torque,
                     t,
                 )
                 .map_err(|e| at_step(e, n))?;
@@ -324,10 +320,12 @@ impl Simulation {
                 &mut self.result.wrenches,
             );
             // The closures' wrenches, and the tree's pass again under them.
+            // (Appended to the applied loads for the pass, then taken off again.)
             if let Some(loops) = &self.loops {
-                let mut loads = self.applied.clone();
+                let applied = self.applied.len();
+                let loads = &mut self.applied;
                 if loops.free {
-                    loops.free_loads(&self.curr.poses, &mut loads, &mut self.result.closures);
+                    loops.free_loads(&self.curr.poses, loads, &mut self.result.closures);
                 } else {
                     loops.solve_loads(
                         &self.model,
@@ -335,7 +333,7 @@ impl Simulation {
                         &self.result.wrenches,
                         &self.qd,
                         t,
-                        &mut loads,
+                        loads,
                         &mut self.result.closures,
                     )?;
                 }
@@ -344,9 +342,10 @@ impl Simulation {
                     &self.curr.poses,
                     &self.motions,
                     &self.scenario.gravity,
-                    &loads,
+                    &self.applied,
                     &mut self.result.wrenches,
                 );
+                self.applied.truncate(applied);
             }
             // The stop's part of the axial component is its own, not the motor's.
             for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {
