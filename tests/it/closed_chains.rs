@@ -52,14 +52,18 @@
 //! their rates that this file derives itself from the reported q, q̇, q̈ and the joints' axes and
 //! origins ([`link_motions`], checked against finite differences of the poses).
 
-use crate::common::link_energy::{energies, energy_rates, link_motions};
+use crate::common::link_energy::{energy_rates, link_motions};
 use crate::common::loops::loop_gap;
 use crate::common::panic_text;
+use crate::common::planar::{
+    Body2, Carries, Compare, Joint2, Motion2, V2, check_link_motions, check_pin, cross, d1, demand,
+    planar_solve, rot, samples, v2, wrap,
+};
 use kinetostat::dynamics::sim::Simulation;
 use kinetostat::dynamics::wrench::JointWrench;
 use kinetostat::model::{JointKind, Model};
 use kinetostat::run::scenario_file::{RobotSource, ScenarioFile};
-use nalgebra::{Isometry3, Vector2, Vector3};
+use nalgebra::{Isometry3, Vector3};
 use std::f64::consts::PI;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
@@ -102,221 +106,9 @@ fn robots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots")
 }
 
-// ---------------------------------------------------------------------------------------------
-// Planar mechanics.
-
-type V2 = Vector2<f64>;
-
-fn v2(x: f64, y: f64) -> V2 {
-    V2::new(x, y)
-}
-
-/// `v` turned by `angle` (rad) about +Z.
-fn rot(angle: f64, v: V2) -> V2 {
-    let (s, c) = angle.sin_cos();
-    v2(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-/// ẑ × v.
-fn perp(v: V2) -> V2 {
-    v2(-v.y, v.x)
-}
-
-/// The Z component of a × b.
-fn cross(a: V2, b: V2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 /// Gravity in the plane: (0, −9.81) m/s².
 fn gravity2() -> V2 {
     v2(0.0, -G)
-}
-
-/// An angle difference brought into (−π, π]: continuous joints may report their angle modulo 2π.
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI { PI } else { w }
-}
-
-/// A rigid body's planar mass properties: mass (kg), CoM in its frame (m), moment of inertia
-/// about the CoM about Z (kg·m²). The other inertia components never enter the in-plane loads:
-/// for ω = ω ẑ, (I α + ω × I ω)_z = I_zz α.
-#[derive(Clone, Copy, Debug)]
-struct Body2 {
-    m: f64,
-    c: [f64; 2],
-    izz: f64,
-}
-
-impl Body2 {
-    fn com(&self) -> V2 {
-        v2(self.c[0], self.c[1])
-    }
-}
-
-/// A body's planar motion: the angle of its frame from +X and its rates, and its frame origin
-/// with its velocity and acceleration.
-#[derive(Clone, Copy, Debug)]
-struct Motion2 {
-    th: f64,
-    w: f64,
-    al: f64,
-    o: V2,
-    vo: V2,
-    ao: V2,
-}
-
-impl Motion2 {
-    /// A body turning about a fixed point `o`.
-    fn about(o: V2, (th, w, al): (f64, f64, f64)) -> Motion2 {
-        Motion2 {
-            th,
-            w,
-            al,
-            o,
-            vo: V2::zeros(),
-            ao: V2::zeros(),
-        }
-    }
-
-    /// The world position of the point `p` of the body's frame.
-    fn point(&self, p: V2) -> V2 {
-        self.o + rot(self.th, p)
-    }
-
-    fn vel(&self, p: V2) -> V2 {
-        self.vo + perp(rot(self.th, p)) * self.w
-    }
-
-    fn acc(&self, p: V2) -> V2 {
-        let d = rot(self.th, p);
-        self.ao + perp(d) * self.al - d * (self.w * self.w)
-    }
-
-    /// A body pinned to this one at its point `p`, with its own angle and rates.
-    fn carry(&self, p: V2, (th, w, al): (f64, f64, f64)) -> Motion2 {
-        Motion2 {
-            th,
-            w,
-            al,
-            o: self.point(p),
-            vo: self.vel(p),
-            ao: self.acc(p),
-        }
-    }
-}
-
-/// What the rest of the mechanism must exert on a body for its motion under gravity: the
-/// resultant force `m (a_c − g)` and the resultant moment about the point `x`,
-/// `I α + (c − x) × m (a_c − g)`.
-fn demand(b: &Body2, s: &Motion2, x: V2) -> (V2, f64) {
-    let f = (s.acc(b.com()) - gravity2()) * b.m;
-    (f, b.izz * s.al + cross(s.point(b.com()) - x, f))
-}
-
-/// What a planar joint transmits: its unknowns.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Carries {
-    /// A passive pin: Fx, Fy.
-    Pin,
-    /// A driven revolute or a weld: Fx, Fy and the moment Mz.
-    PinAndMoment,
-    /// A passive slider along X: Fy and Mz (no force along its axis).
-    SliderX,
-}
-
-/// A planar joint between `parent` (None: the ground) and `child`, at the world point `at`.
-#[derive(Clone, Copy, Debug)]
-struct Joint2 {
-    parent: Option<usize>,
-    child: usize,
-    at: V2,
-    carries: Carries,
-}
-
-/// The matrix method: the 3 n planar Newton–Euler equations of n moving bodies (force x, force y,
-/// moment about the CoM) in the joints' unknowns, solved by Gaussian elimination with partial
-/// pivoting. Returns per joint the force on its child and the moment about `at` (zero where the
-/// joint carries none).
-fn planar_solve(bodies: &[(Body2, Motion2)], joints: &[Joint2]) -> Vec<(V2, f64)> {
-    let n = 3 * bodies.len();
-    // Columns of each joint's unknowns: (Fx, Fy, Mz), None where it carries no such component.
-    let mut cols = Vec::new();
-    let mut next = 0;
-    for j in joints {
-        let mut take = |yes: bool| {
-            yes.then(|| {
-                next += 1;
-                next - 1
-            })
-        };
-        let fx = take(j.carries != Carries::SliderX);
-        let fy = take(true);
-        let mz = take(j.carries != Carries::Pin);
-        cols.push([fx, fy, mz]);
-    }
-    assert_eq!(next, n, "the planar system is not square");
-    let mut a = vec![vec![0.0; n + 1]; n];
-    for (k, (b, s)) in bodies.iter().enumerate() {
-        let f = (s.acc(b.com()) - gravity2()) * b.m;
-        a[3 * k][n] = f.x;
-        a[3 * k + 1][n] = f.y;
-        a[3 * k + 2][n] = b.izz * s.al;
-    }
-    for (j, col) in joints.iter().zip(&cols) {
-        let mut on = |k: usize, sign: f64| {
-            let r = j.at - bodies[k].1.point(bodies[k].0.com());
-            if let Some(cx) = col[0] {
-                a[3 * k][cx] += sign;
-                a[3 * k + 2][cx] += -sign * r.y;
-            }
-            if let Some(cy) = col[1] {
-                a[3 * k + 1][cy] += sign;
-                a[3 * k + 2][cy] += sign * r.x;
-            }
-            if let Some(cm) = col[2] {
-                a[3 * k + 2][cm] += sign;
-            }
-        };
-        on(j.child, 1.0);
-        if let Some(p) = j.parent {
-            on(p, -1.0);
-        }
-    }
-    let x = gauss(a);
-    cols.iter()
-        .map(|c| {
-            let get = |i: Option<usize>| i.map_or(0.0, |i| x[i]);
-            (v2(get(c[0]), get(c[1])), get(c[2]))
-        })
-        .collect()
-}
-
-/// Solves the augmented n × (n + 1) system by Gaussian elimination with partial pivoting.
-fn gauss(mut a: Vec<Vec<f64>>) -> Vec<f64> {
-    let n = a.len();
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap();
-        a.swap(k, p);
-        assert!(a[k][k].abs() > 1e-12, "singular planar system");
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                let pivot_row = a[k].clone();
-                for (x, y) in a[i].iter_mut().zip(&pivot_row).skip(k) {
-                    *x -= f * y;
-                }
-            }
-        }
-    }
-    let mut x = vec![0.0; n];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
-        x[k] = (a[k][n] - s) / a[k][k];
-    }
-    x
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -409,9 +201,9 @@ fn sc_loads(k: &ScKin) -> ScLoads {
     let [crank, rod, piston] = sc_motions(k);
     let a = crank.point(v2(SC_R, 0.0));
     let b = piston.o;
-    let (f3, m3_b) = demand(&SC_PISTON, &piston, b);
-    let (f2, m2_a) = demand(&SC_ROD, &rod, a);
-    let (f1, m1_o) = demand(&SC_CRANK, &crank, V2::zeros());
+    let (f3, m3_b) = demand(&SC_PISTON, &piston, b, gravity2());
+    let (f2, m2_a) = demand(&SC_ROD, &rod, a, gravity2());
+    let (f1, m1_o) = demand(&SC_CRANK, &crank, V2::zeros(), gravity2());
     let ab = b - a;
     let f23x = f3.x;
     let f23y = (ab.y * f23x - m2_a) / ab.x;
@@ -462,6 +254,7 @@ fn sc_loads_matrix(k: &ScKin) -> ScLoads {
     let x = planar_solve(
         &[(SC_CRANK, crank), (SC_ROD, rod), (SC_PISTON, piston)],
         &joints,
+        gravity2(),
     );
     ScLoads {
         tau: x[0].1,
@@ -620,6 +413,7 @@ fn fb_loads(k: &FbKin) -> FbLoads {
             (FB_ROCKER, rocker),
         ],
         &joints,
+        gravity2(),
     );
     FbLoads {
         tau: x[0].1,
@@ -639,9 +433,9 @@ fn fb_loads_sequential(k: &FbKin) -> FbLoads {
     let o4 = v2(FB_D, 0.0);
     let a = crank.point(v2(FB_A, 0.0));
     let b = coupler.point(v2(FB_B, 0.0));
-    let (f1, m1) = demand(&FB_CRANK, &crank, V2::zeros());
-    let (f2, m2) = demand(&FB_COUPLER, &coupler, a);
-    let (f3, m3) = demand(&FB_ROCKER, &rocker, o4);
+    let (f1, m1) = demand(&FB_CRANK, &crank, V2::zeros(), gravity2());
+    let (f2, m2) = demand(&FB_COUPLER, &coupler, a, gravity2());
+    let (f3, m3) = demand(&FB_ROCKER, &rocker, o4, gravity2());
     // p × F = m3 and q × F = −m2, with p = B − O4, q = B − A: rows (−p.y, p.x), (−q.y, q.x).
     let (p, q) = (b - o4, b - a);
     let det = cross(p, q);
@@ -753,12 +547,12 @@ fn pa_loads(th1: (f64, f64, f64), psi: (f64, f64, f64)) -> PaLoads {
     let [upper, forearm, tool, lever, rod] = pa_motions(th1, psi);
     let (s, e, w, q) = (upper.o, forearm.o, tool.o, rod.o);
     let p = forearm.point(v2(-PA_E, 0.0));
-    let (ff, mf) = demand(&PA_FOREARM, &forearm, e);
-    let (ft, mt_e) = demand(&PA_TOOL, &tool, e);
-    let (_, mt_w) = demand(&PA_TOOL, &tool, w);
-    let (fr, mr) = demand(&PA_ROD, &rod, q);
-    let (fu, mu) = demand(&PA_UPPER, &upper, s);
-    let (fl, ml) = demand(&PA_LEVER, &lever, s);
+    let (ff, mf) = demand(&PA_FOREARM, &forearm, e, gravity2());
+    let (ft, mt_e) = demand(&PA_TOOL, &tool, e, gravity2());
+    let (_, mt_w) = demand(&PA_TOOL, &tool, w, gravity2());
+    let (fr, mr) = demand(&PA_ROD, &rod, q, gravity2());
+    let (fu, mu) = demand(&PA_UPPER, &upper, s, gravity2());
+    let (fl, ml) = demand(&PA_LEVER, &lever, s, gravity2());
     // u × F = m_f + m_t (u = P − E) and v × F = −m_r (v = P − Q): rows (−u.y, u.x), (−v.y, v.x).
     let (u, v) = (p - e, p - q);
     let (r1, r2) = (mf + mt_e, -mr);
@@ -806,7 +600,7 @@ fn pa_loads_matrix(th1: (f64, f64, f64), psi: (f64, f64, f64)) -> PaLoads {
         (PA_LEVER, ms[3]),
         (PA_ROD, ms[4]),
     ];
-    let x = planar_solve(&bodies, &joints);
+    let x = planar_solve(&bodies, &joints, gravity2());
     PaLoads {
         tau_s: x[0].1,
         f_s: x[0].0,
@@ -937,148 +731,6 @@ fn parse(text: &str) -> kinetostat::Result<ScenarioFile> {
 
 // ---------------------------------------------------------------------------------------------
 // Comparing.
-
-/// The worst error of one quantity over a run.
-#[derive(Clone, Debug, Default)]
-struct Row {
-    name: String,
-    /// The largest |simulated − closed form| (vector norm for vectors).
-    err: f64,
-    /// Its time.
-    at: f64,
-    /// The run's largest magnitude of the quantity (closed form).
-    scale: f64,
-    /// For a quantity that must vanish: the row whose scale it is measured against.
-    against: Option<String>,
-    /// The bound on err / scale (REL_TOL unless set).
-    tol: f64,
-}
-
-/// Every compared quantity of one run, asserted together at the end (so a failure lists them
-/// all).
-struct Compare {
-    what: String,
-    rows: Vec<Row>,
-}
-
-impl Compare {
-    fn new(what: &str) -> Compare {
-        Compare {
-            what: what.to_string(),
-            rows: Vec::new(),
-        }
-    }
-
-    fn row(&mut self, name: &str) -> &mut Row {
-        if let Some(i) = self.rows.iter().position(|r| r.name == name) {
-            &mut self.rows[i]
-        } else {
-            self.rows.push(Row {
-                name: name.to_string(),
-                tol: REL_TOL,
-                ..Row::default()
-            });
-            self.rows.last_mut().unwrap()
-        }
-    }
-
-    /// One sample of an error `err` of a quantity of magnitude `mag`.
-    fn add(&mut self, name: &str, t: f64, err: f64, mag: f64) {
-        let r = self.row(name);
-        assert!(err.is_finite(), "{name} at t = {t}: not finite");
-        if err > r.err {
-            r.err = err;
-            r.at = t;
-        }
-        r.scale = r.scale.max(mag);
-    }
-
-    fn scalar(&mut self, name: &str, t: f64, sim: f64, cf: f64) {
-        self.add(name, t, (sim - cf).abs(), cf.abs());
-    }
-
-    fn planar(&mut self, name: &str, t: f64, sim: &Vector3<f64>, cf: V2) {
-        self.add(name, t, (v2(sim.x, sim.y) - cf).norm(), cf.norm());
-    }
-
-    /// A quantity that must vanish, measured against another row's scale.
-    fn zero(&mut self, name: &str, t: f64, value: f64, against: &str) {
-        self.add(name, t, value.abs(), 0.0);
-        self.row(name).against = Some(against.to_string());
-    }
-
-    /// An absolute bound `tol` (positions, residuals): the scale is 1.
-    fn absolute(&mut self, name: &str, t: f64, err: f64, tol: f64) {
-        self.add(name, t, err, 1.0);
-        self.row(name).tol = tol;
-    }
-
-    /// Prints every row and asserts each relative error is within its bound.
-    fn finish(&self) {
-        println!("{}: worst errors over the run", self.what);
-        let mut bad = Vec::new();
-        for r in &self.rows {
-            let scale = match &r.against {
-                Some(o) => self.rows.iter().find(|x| &x.name == o).unwrap().scale,
-                None => r.scale,
-            };
-            // A quantity that is zero all along (a held driver's rates): absolute.
-            let scale = if scale == 0.0 && r.against.is_none() {
-                1.0
-            } else {
-                scale
-            };
-            assert!(scale > 0.0, "{}: {} has no scale", self.what, r.name);
-            let rel = r.err / scale;
-            println!(
-                "  {:<42} {:>10.3e} of {:>10.3e} = {:>9.2e} (t = {:.3})",
-                r.name, r.err, scale, rel, r.at
-            );
-            if rel.is_nan() || rel > r.tol {
-                bad.push(format!(
-                    "{} {rel:.2e} (bound {:.0e}) at t = {:.3}",
-                    r.name, r.tol, r.at
-                ));
-            }
-        }
-        assert!(bad.is_empty(), "{}: beyond the bounds: {bad:?}", self.what);
-    }
-}
-
-/// The determinate in-plane part of a revolute's (or a closure's) wrench against the closed
-/// form: the in-plane force and the moment about Z (the torque for a driver, which must also be
-/// its actuation; zero at a passive pin, against the row `moment_scale`).
-fn check_pin(
-    c: &mut Compare,
-    name: &str,
-    t: f64,
-    w: &JointWrench,
-    force: V2,
-    torque: Option<f64>,
-    moment_scale: &str,
-) {
-    c.planar(&format!("{name} in-plane force"), t, &w.force_world, force);
-    match torque {
-        Some(tau) => {
-            c.scalar(&format!("{name} torque z"), t, w.torque_world.z, tau);
-            c.scalar(&format!("{name} actuation"), t, w.actuation, tau);
-        }
-        None => {
-            c.zero(
-                &format!("{name} torque z (passive)"),
-                t,
-                w.torque_world.z,
-                moment_scale,
-            );
-            c.zero(
-                &format!("{name} actuation (passive)"),
-                t,
-                w.actuation,
-                moment_scale,
-            );
-        }
-    }
-}
 
 /// The reported joint states against the closed form's (q, q̇, q̈) by joint name: positions
 /// absolute (angles modulo 2π), rates relative.
@@ -1233,15 +885,6 @@ fn q_of(model: &Model, states: &[(&str, (f64, f64, f64))], which: usize) -> Vec<
 // ---------------------------------------------------------------------------------------------
 // The closed forms by themselves.
 
-/// The fourth-order central difference `(−f(t+2h) + 8 f(t+h) − 8 f(t−h) + f(t−2h)) / 12h`,
-/// h = 5e-4: truncation `h⁴ f⁽⁵⁾ / 30`, measured at 5.4e-8 of the derivative's scale with
-/// h = 1e-3 (the four-bar's θ4'' at θ̇2 = 12 rad/s), so ~3.4e-9 here; rounding `ε |f| / h`
-/// ≈ 1e-12 of the scale.
-fn d1(f: &dyn Fn(f64) -> f64, t: f64) -> f64 {
-    let h = 5e-4;
-    (-f(t + 2.0 * h) + 8.0 * f(t + h) - 8.0 * f(t - h) + f(t - 2.0 * h)) / (12.0 * h)
-}
-
 /// Rates against differences of the quantity they are the rate of: `pairs` gives, per name,
 /// the claimed rate and the function to difference. Bound 1e-7 of the run's scale: some 30
 /// times the difference's truncation (see [`d1`]), and far below a wrong term (≳ 1e-3).
@@ -1249,22 +892,14 @@ fn d1(f: &dyn Fn(f64) -> f64, t: f64) -> f64 {
 type RateOf<'a> = (&'a str, &'a dyn Fn(f64) -> f64, &'a dyn Fn(f64) -> f64);
 
 fn check_rates(what: &str, ts: &[f64], pairs: &[RateOf]) {
-    let mut c = Compare::new(what);
+    let mut c = Compare::new(what, REL_TOL);
     for &t in ts {
         for (name, rate, of) in pairs {
             c.scalar(name, t, d1(*of, t), rate(t));
         }
     }
-    for r in &mut c.rows {
-        r.tol = 1e-7;
-    }
+    c.set_tol(1e-7);
     c.finish();
-}
-
-fn samples(n: usize, t0: f64, t1: f64) -> Vec<f64> {
-    (0..n)
-        .map(|i| t0 + (t1 - t0) * i as f64 / (n - 1) as f64)
-        .collect()
 }
 
 /// The crank spinning up: θ = 10 t + 3 t² (so θ̈ ≠ 0 exercises every term).
@@ -1370,7 +1005,7 @@ fn closed_form_four_bar_rates_are_the_derivatives_of_its_angles() {
 /// of each quantity's scale: a 15 × 15 elimination and a dozen products (~1e-14) with room.
 #[test]
 fn closed_form_loads_two_ways() {
-    let mut c = Compare::new("closed forms: sequential vs matrix method");
+    let mut c = Compare::new("closed forms: sequential vs matrix method", REL_TOL);
     for t in samples(201, 0.0, 1.5) {
         let (s, m) = (
             sc_loads(&sc_kinematics(sc_spin_up(t))),
@@ -1422,9 +1057,7 @@ fn closed_form_loads_two_ways() {
             }
         }
     }
-    for r in &mut c.rows {
-        r.tol = 1e-12;
-    }
+    c.set_tol(1e-12);
     c.finish();
 }
 
@@ -1591,7 +1224,7 @@ fn closed_form_poses_close_the_loops_in_the_urdfs() {
 }
 
 /// The twists of [`link_motions`] and the rates of [`energy_rates`] against central differences
-/// (h = 1e-5) of the model's forward kinematics and of [`energies`], along an arbitrary smooth
+/// (h = 1e-5) of the model's forward kinematics and of `common::link_energy::energies`, along an arbitrary smooth
 /// path of every joint (the tree only: no loop needed), for a tree with continuous, prismatic and
 /// (parallelogram arm) fixed joints. Second-order differences: truncation h² × the third
 /// derivative, ~1e-10 × 10³ here, rounding ε / h ≈ 1e-11: bound 1e-6 of each scale.
@@ -1605,58 +1238,7 @@ fn closed_form_link_motions_are_the_derivatives_of_the_poses() {
         "cart_pendulum.urdf",
     ] {
         let model = Model::from_urdf_file(robots().join(urdf)).unwrap();
-        let g = Vector3::new(0.0, -G, 0.0);
-        let path = |t: f64| {
-            let n = model.joints.len();
-            let mut s = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            for j in 0..n {
-                let (w, a, p) = (1.3 + 0.7 * j as f64, 0.4 + 0.1 * j as f64, 0.3 * j as f64);
-                s.0[j] = a * (w * t + p).sin() + 0.05 * j as f64;
-                s.1[j] = a * w * (w * t + p).cos();
-                s.2[j] = -a * w * w * (w * t + p).sin();
-            }
-            s
-        };
-        let at = |t: f64| {
-            let (q, qd, qdd) = path(t);
-            link_motions(&model, &q, &qd, &qdd)
-        };
-        let h = 1e-5;
-        let mut c = Compare::new(&format!("{urdf}: link motions vs differences"));
-        for t in samples(21, 0.0, 2.0) {
-            let (m, mp, mm) = (at(t), at(t + h), at(t - h));
-            for i in 1..model.links.len() {
-                let name = &model.links[i].name;
-                let dp =
-                    (mp[i].pose.translation.vector - mm[i].pose.translation.vector) / (2.0 * h);
-                let dr =
-                    (mp[i].pose.rotation * mm[i].pose.rotation.inverse()).scaled_axis() / (2.0 * h);
-                let dv = (mp[i].v - mm[i].v) / (2.0 * h);
-                let dw = (mp[i].w - mm[i].w) / (2.0 * h);
-                c.add(&format!("{name} v"), t, (m[i].v - dp).norm(), m[i].v.norm());
-                c.add(
-                    &format!("{name} omega"),
-                    t,
-                    (m[i].w - dr).norm(),
-                    m[i].w.norm(),
-                );
-                c.add(&format!("{name} a"), t, (m[i].a - dv).norm(), m[i].a.norm());
-                c.add(
-                    &format!("{name} alpha"),
-                    t,
-                    (m[i].dw - dw).norm(),
-                    m[i].dw.norm(),
-                );
-            }
-            let (dt, dv) = energy_rates(&model, &m, &g);
-            let ((tp, vp), (tm, vm)) = (energies(&model, &mp, &g), energies(&model, &mm, &g));
-            c.scalar("dT/dt", t, (tp - tm) / (2.0 * h), dt);
-            c.scalar("dV/dt", t, (vp - vm) / (2.0 * h), dv);
-        }
-        for r in &mut c.rows {
-            r.tol = 1e-6;
-        }
-        c.finish();
+        check_link_motions(&model, urdf, &Vector3::new(0.0, -G, 0.0));
     }
 }
 
@@ -1664,7 +1246,7 @@ fn closed_form_link_motions_are_the_derivatives_of_the_poses() {
 // The simulator against the closed forms.
 
 fn check_slider_crank(run: &Run, law: fn(f64) -> (f64, f64, f64), what: &str) {
-    let mut c = Compare::new(what);
+    let mut c = Compare::new(what, REL_TOL);
     let (crank, rod, slider) = (
         run.joint("crank_joint"),
         run.joint("rod_joint"),
@@ -1738,7 +1320,7 @@ fn replaced(text: &str, from: &str, to: &str) -> String {
 }
 
 fn check_four_bar(run: &Run, law: fn(f64) -> (f64, f64, f64), what: &str) {
-    let mut c = Compare::new(what);
+    let mut c = Compare::new(what, REL_TOL);
     let (crank, coupler, rocker) = (
         run.joint("crank_joint"),
         run.joint("coupler_joint"),
@@ -1828,7 +1410,7 @@ fn four_bar_with_a_spherical_closure_has_the_same_determinate_loads() {
 }
 
 fn check_parallelogram(run: &Run, psi_law: fn(f64) -> (f64, f64, f64), what: &str) {
-    let mut c = Compare::new(what);
+    let mut c = Compare::new(what, REL_TOL);
     let j = |n| run.joint(n);
     let (shoulder, elbow, drive, rod, weld) = (
         j("shoulder"),

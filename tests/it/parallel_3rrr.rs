@@ -47,15 +47,20 @@
 //! every pin's in-plane force, and the payload weld's whole wrench (a leaf of the tree: all of it
 //! determinate). The power balance `Σ τ_i θ̇_i = d(T + V)/dt` holds whatever the indeterminate
 //! part, from link twists this file derives itself from the reported joint states (the helpers of
-//! `closed_chains.rs`, copied).
+//! `common/link_energy.rs`; the planar helpers, shared with `closed_chains.rs`, are in
+//! `common/planar.rs`).
 
-use crate::common::link_energy::{energies, energy_rates, link_motions};
+use crate::common::link_energy::{energy_rates, link_motions};
 use crate::common::loops::loop_gap;
+use crate::common::planar::{
+    Body2, Carries, Compare, Joint2, Motion2, V2, check_link_motions, check_pin, cross, d1, demand,
+    gauss, perp, planar_solve, rot, samples, v2, wrap,
+};
 use kinetostat::dynamics::sim::Simulation;
 use kinetostat::dynamics::wrench::JointWrench;
 use kinetostat::model::Model;
 use kinetostat::run::scenario_file::ScenarioFile;
-use nalgebra::{Matrix3, Point3, Vector2, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -152,22 +157,10 @@ fn drivers(t: f64) -> [(f64, f64, f64); 3] {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Planar mechanics (as in closed_chains.rs).
-
-type V2 = Vector2<f64>;
-
-fn v2(x: f64, y: f64) -> V2 {
-    V2::new(x, y)
-}
+// Planar mechanics (the rest is shared, in common/planar.rs).
 
 fn p2(a: [f64; 2]) -> V2 {
     v2(a[0], a[1])
-}
-
-/// `v` turned by `angle` (rad) about +Z.
-fn rot(angle: f64, v: V2) -> V2 {
-    let (s, c) = angle.sin_cos();
-    v2(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
 /// The unit vector at `angle` from +X.
@@ -175,189 +168,8 @@ fn e(angle: f64) -> V2 {
     v2(angle.cos(), angle.sin())
 }
 
-/// ẑ × v.
-fn perp(v: V2) -> V2 {
-    v2(-v.y, v.x)
-}
-
-/// The Z component of a × b.
-fn cross(a: V2, b: V2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 fn gravity2() -> V2 {
     v2(0.0, -G)
-}
-
-/// An angle difference brought into (−π, π]: continuous joints may report their angle modulo 2π.
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI { PI } else { w }
-}
-
-/// A rigid body's planar mass properties: mass (kg), CoM in its frame (m), moment of inertia
-/// about the CoM about Z (kg·m²). For ω = ω ẑ and principal axes along Z (every body here),
-/// (I α + ω × I ω)_z = I_zz α, and the in-plane loads need nothing else.
-#[derive(Clone, Copy, Debug)]
-struct Body2 {
-    m: f64,
-    c: [f64; 2],
-    izz: f64,
-}
-
-impl Body2 {
-    fn com(&self) -> V2 {
-        p2(self.c)
-    }
-}
-
-/// A body's planar motion: its frame's angle and rates, its frame origin with its velocity and
-/// acceleration.
-#[derive(Clone, Copy, Debug)]
-struct Motion2 {
-    th: f64,
-    w: f64,
-    al: f64,
-    o: V2,
-    vo: V2,
-    ao: V2,
-}
-
-impl Motion2 {
-    fn about(o: V2, (th, w, al): (f64, f64, f64)) -> Motion2 {
-        Motion2 {
-            th,
-            w,
-            al,
-            o,
-            vo: V2::zeros(),
-            ao: V2::zeros(),
-        }
-    }
-
-    fn point(&self, p: V2) -> V2 {
-        self.o + rot(self.th, p)
-    }
-
-    fn vel(&self, p: V2) -> V2 {
-        self.vo + perp(rot(self.th, p)) * self.w
-    }
-
-    fn acc(&self, p: V2) -> V2 {
-        let d = rot(self.th, p);
-        self.ao + perp(d) * self.al - d * (self.w * self.w)
-    }
-
-    /// A body pinned to this one at its point `p`, with its own angle and rates.
-    fn carry(&self, p: V2, (th, w, al): (f64, f64, f64)) -> Motion2 {
-        Motion2 {
-            th,
-            w,
-            al,
-            o: self.point(p),
-            vo: self.vel(p),
-            ao: self.acc(p),
-        }
-    }
-}
-
-/// What the rest of the mechanism must exert on a body for its motion under gravity: the
-/// resultant force `m (a_c − g)` and the resultant moment about `x`, `I α + (c − x) × m (a_c − g)`.
-fn demand(b: &Body2, s: &Motion2, x: V2) -> (V2, f64) {
-    let f = (s.acc(b.com()) - gravity2()) * b.m;
-    (f, b.izz * s.al + cross(s.point(b.com()) - x, f))
-}
-
-/// What a planar joint transmits.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Carries {
-    /// A passive pin: Fx, Fy.
-    Pin,
-    /// A driven revolute or a weld: Fx, Fy and the moment Mz.
-    PinAndMoment,
-}
-
-/// A planar joint between `parent` (None: the ground) and `child`, at the world point `at`.
-#[derive(Clone, Copy, Debug)]
-struct Joint2 {
-    parent: Option<usize>,
-    child: usize,
-    at: V2,
-    carries: Carries,
-}
-
-/// The matrix method: the 3 n planar Newton–Euler equations of n moving bodies (force x, force y,
-/// moment about the CoM) in the joints' unknowns, one Gaussian elimination. Per joint: the force
-/// on its child, and the moment about `at` (zero for a pin).
-fn planar_solve(bodies: &[(Body2, Motion2)], joints: &[Joint2]) -> Vec<(V2, f64)> {
-    let n = 3 * bodies.len();
-    let mut cols = Vec::new();
-    let mut next = 0;
-    for j in joints {
-        let fx = next;
-        let fy = next + 1;
-        next += 2;
-        let mz = (j.carries == Carries::PinAndMoment).then(|| {
-            next += 1;
-            next - 1
-        });
-        cols.push((fx, fy, mz));
-    }
-    assert_eq!(next, n, "the planar system is not square");
-    let mut a = vec![vec![0.0; n + 1]; n];
-    for (k, (b, s)) in bodies.iter().enumerate() {
-        let f = (s.acc(b.com()) - gravity2()) * b.m;
-        a[3 * k][n] = f.x;
-        a[3 * k + 1][n] = f.y;
-        a[3 * k + 2][n] = b.izz * s.al;
-    }
-    for (j, &(cx, cy, cm)) in joints.iter().zip(&cols) {
-        let mut on = |k: usize, sign: f64| {
-            let r = j.at - bodies[k].1.point(bodies[k].0.com());
-            a[3 * k][cx] += sign;
-            a[3 * k + 2][cx] += -sign * r.y;
-            a[3 * k + 1][cy] += sign;
-            a[3 * k + 2][cy] += sign * r.x;
-            if let Some(cm) = cm {
-                a[3 * k + 2][cm] += sign;
-            }
-        };
-        on(j.child, 1.0);
-        if let Some(p) = j.parent {
-            on(p, -1.0);
-        }
-    }
-    let x = gauss(a);
-    cols.iter()
-        .map(|&(cx, cy, cm)| (v2(x[cx], x[cy]), cm.map_or(0.0, |i| x[i])))
-        .collect()
-}
-
-/// Solves the augmented n × (n + 1) system by Gaussian elimination with partial pivoting.
-fn gauss(mut a: Vec<Vec<f64>>) -> Vec<f64> {
-    let n = a.len();
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap();
-        a.swap(k, p);
-        assert!(a[k][k].abs() > 1e-12, "singular system");
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                let pivot_row = a[k].clone();
-                for (x, y) in a[i].iter_mut().zip(&pivot_row).skip(k) {
-                    *x -= f * y;
-                }
-            }
-        }
-    }
-    let mut x = vec![0.0; n];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
-        x[k] = (a[k][n] - s) / a[k][k];
-    }
-    x
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -585,7 +397,7 @@ fn loads(k: &Kin) -> Loads {
         carries: Carries::PinAndMoment,
     });
     let bodies: Vec<_> = BODIES.iter().copied().zip(m).collect();
-    let x = planar_solve(&bodies, &joints);
+    let x = planar_solve(&bodies, &joints, gravity2());
     Loads {
         tau: std::array::from_fn(|i| x[i].1),
         base: std::array::from_fn(|i| x[i].0),
@@ -605,8 +417,8 @@ fn loads(k: &Kin) -> Loads {
 fn loads_sequential(k: &Kin) -> Loads {
     let m = motions(k);
     let o = m[6].o;
-    let (fp, mp) = demand(&PLATFORM, &m[6], o);
-    let (fl, ml) = demand(&PAYLOAD, &m[7], o);
+    let (fp, mp) = demand(&PLATFORM, &m[6], o, gravity2());
+    let (fl, ml) = demand(&PAYLOAD, &m[7], o, gravity2());
     let (f, mo) = (fp + fl, mp + ml);
     let elbows: [V2; 3] = std::array::from_fn(|i| m[3 + i].o);
     let tips: [V2; 3] = std::array::from_fn(|i| m[3 + i].point(v2(L2, 0.0)));
@@ -618,7 +430,7 @@ fn loads_sequential(k: &Kin) -> Loads {
         let r = tips[i] - o;
         a[2][2 * i] = -r.y;
         a[2][2 * i + 1] = r.x;
-        let (_, md) = demand(&DISTAL, &m[3 + i], elbows[i]);
+        let (_, md) = demand(&DISTAL, &m[3 + i], elbows[i], gravity2());
         let q = tips[i] - elbows[i];
         a[3 + i][2 * i] = q.y;
         a[3 + i][2 * i + 1] = -q.x;
@@ -630,13 +442,14 @@ fn loads_sequential(k: &Kin) -> Loads {
     let w = gauss(a);
     let wrist: [V2; 3] = std::array::from_fn(|i| v2(w[2 * i], w[2 * i + 1]));
     let elbow: [V2; 3] =
-        std::array::from_fn(|i| demand(&DISTAL, &m[3 + i], elbows[i]).0 + wrist[i]);
-    let base: [V2; 3] = std::array::from_fn(|i| demand(&PROXIMAL, &m[i], m[i].o).0 + elbow[i]);
+        std::array::from_fn(|i| demand(&DISTAL, &m[3 + i], elbows[i], gravity2()).0 + wrist[i]);
+    let base: [V2; 3] =
+        std::array::from_fn(|i| demand(&PROXIMAL, &m[i], m[i].o, gravity2()).0 + elbow[i]);
     let tau = std::array::from_fn(|i| {
-        let (_, mb) = demand(&PROXIMAL, &m[i], m[i].o);
+        let (_, mb) = demand(&PROXIMAL, &m[i], m[i].o, gravity2());
         mb + cross(elbows[i] - m[i].o, elbow[i])
     });
-    let (weld, weld_m) = demand(&PAYLOAD, &m[7], m[7].o);
+    let (weld, weld_m) = demand(&PAYLOAD, &m[7], m[7].o, gravity2());
     Loads {
         tau,
         base,
@@ -670,7 +483,7 @@ fn torques_virtual_power(k: &Kin) -> [f64; 3] {
 /// (the payload's principal axes along Z: ω × I ω = 0 and I α is along Z).
 fn weld_wrench(k: &Kin) -> (Vector3<f64>, Vector3<f64>) {
     let m = motions(k)[7];
-    let (f, _) = demand(&PAYLOAD, &m, m.o);
+    let (f, _) = demand(&PAYLOAD, &m, m.o, gravity2());
     let d = rot(m.th, PAYLOAD.com());
     let f3 = Vector3::new(f.x, f.y, 0.0);
     let r = Vector3::new(d.x, d.y, PAYLOAD_COM_Z);
@@ -678,129 +491,6 @@ fn weld_wrench(k: &Kin) -> (Vector3<f64>, Vector3<f64>) {
         f3,
         Vector3::new(0.0, 0.0, PAYLOAD.izz * m.al) + r.cross(&f3),
     )
-}
-
-// ---------------------------------------------------------------------------------------------
-// Comparing (as in closed_chains.rs).
-
-#[derive(Clone, Debug, Default)]
-struct Row {
-    name: String,
-    err: f64,
-    at: f64,
-    scale: f64,
-    against: Option<String>,
-    tol: f64,
-}
-
-/// Every compared quantity of one run, asserted together at the end (a failure lists them all).
-struct Compare {
-    what: String,
-    rows: Vec<Row>,
-}
-
-impl Compare {
-    fn new(what: &str) -> Compare {
-        Compare {
-            what: what.to_string(),
-            rows: Vec::new(),
-        }
-    }
-
-    fn row(&mut self, name: &str) -> &mut Row {
-        if let Some(i) = self.rows.iter().position(|r| r.name == name) {
-            &mut self.rows[i]
-        } else {
-            self.rows.push(Row {
-                name: name.to_string(),
-                tol: REL_TOL,
-                ..Row::default()
-            });
-            self.rows.last_mut().unwrap()
-        }
-    }
-
-    fn add(&mut self, name: &str, t: f64, err: f64, mag: f64) {
-        let r = self.row(name);
-        assert!(err.is_finite(), "{name} at t = {t}: not finite");
-        if err > r.err {
-            r.err = err;
-            r.at = t;
-        }
-        r.scale = r.scale.max(mag);
-    }
-
-    fn scalar(&mut self, name: &str, t: f64, sim: f64, cf: f64) {
-        self.add(name, t, (sim - cf).abs(), cf.abs());
-    }
-
-    fn planar(&mut self, name: &str, t: f64, sim: &Vector3<f64>, cf: V2) {
-        self.add(name, t, (v2(sim.x, sim.y) - cf).norm(), cf.norm());
-    }
-
-    fn vector(&mut self, name: &str, t: f64, sim: &Vector3<f64>, cf: &Vector3<f64>) {
-        self.add(name, t, (sim - cf).norm(), cf.norm());
-    }
-
-    fn zero(&mut self, name: &str, t: f64, value: f64, against: &str) {
-        self.add(name, t, value.abs(), 0.0);
-        self.row(name).against = Some(against.to_string());
-    }
-
-    fn absolute(&mut self, name: &str, t: f64, err: f64, tol: f64) {
-        self.add(name, t, err, 1.0);
-        self.row(name).tol = tol;
-    }
-
-    fn set_tol(&mut self, tol: f64) {
-        for r in &mut self.rows {
-            r.tol = tol;
-        }
-    }
-
-    fn finish(&self) {
-        println!("{}: worst errors", self.what);
-        let mut bad = Vec::new();
-        for r in &self.rows {
-            let scale = match &r.against {
-                Some(o) => self.rows.iter().find(|x| &x.name == o).unwrap().scale,
-                None => r.scale,
-            };
-            let scale = if scale == 0.0 && r.against.is_none() {
-                1.0
-            } else {
-                scale
-            };
-            assert!(scale > 0.0, "{}: {} has no scale", self.what, r.name);
-            let rel = r.err / scale;
-            println!(
-                "  {:<44} {:>10.3e} of {:>10.3e} = {:>9.2e} (t = {:.3})",
-                r.name, r.err, scale, rel, r.at
-            );
-            if rel.is_nan() || rel > r.tol {
-                bad.push(format!(
-                    "{} {rel:.2e} (bound {:.0e}) at t = {:.3}",
-                    r.name, r.tol, r.at
-                ));
-            }
-        }
-        assert!(bad.is_empty(), "{}: beyond the bounds: {bad:?}", self.what);
-    }
-}
-
-fn samples(n: usize, t0: f64, t1: f64) -> Vec<f64> {
-    (0..n)
-        .map(|i| t0 + (t1 - t0) * i as f64 / (n - 1) as f64)
-        .collect()
-}
-
-/// The fourth-order central difference, h = 5e-4: truncation `h⁴ f⁽⁵⁾ / 30`, with f⁽⁵⁾ about
-/// (2π)⁴ times the derivative for the drivers' 1 Hz sines: ~3e-11 relative (measured: at most
-/// 2.1e-10 of the scale, the loop's response being less smooth than a sine), rounding
-/// `ε |f| / h` ≈ 1e-12 of the scale.
-fn d1(f: &dyn Fn(f64) -> f64, t: f64) -> f64 {
-    let h = 5e-4;
-    (-f(t + 2.0 * h) + 8.0 * f(t + h) - 8.0 * f(t - h) + f(t - 2.0 * h)) / (12.0 * h)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -915,7 +605,7 @@ fn closed_form_3rrr_positions_two_ways() {
 /// of order 1).
 #[test]
 fn closed_form_3rrr_rates_are_the_derivatives_of_its_positions() {
-    let mut c = Compare::new("3-RRR rates vs differences");
+    let mut c = Compare::new("3-RRR rates vs differences", REL_TOL);
     for t in samples(97, 0.01, 0.99) {
         let k = kinematics(t);
         let q = |f: fn(&Kin) -> f64| move |t: f64| f(&kinematics(t));
@@ -946,7 +636,10 @@ fn closed_form_3rrr_rates_are_the_derivatives_of_its_positions() {
     }
     c.set_tol(1e-7);
     c.finish();
-    let mut c = Compare::new("3-RRR rates: the loop's velocity and acceleration closure");
+    let mut c = Compare::new(
+        "3-RRR rates: the loop's velocity and acceleration closure",
+        REL_TOL,
+    );
     for t in samples(201, 0.0, 1.0) {
         let m = motions(&kinematics(t));
         for i in 1..3 {
@@ -975,7 +668,10 @@ fn closed_form_3rrr_rates_are_the_derivatives_of_its_positions() {
 /// elimination (~1e-14) with room.
 #[test]
 fn closed_form_3rrr_loads_three_ways() {
-    let mut c = Compare::new("3-RRR loads: matrix method vs sequential vs virtual power");
+    let mut c = Compare::new(
+        "3-RRR loads: matrix method vs sequential vs virtual power",
+        REL_TOL,
+    );
     for t in samples(201, 0.0, 1.0) {
         let k = kinematics(t);
         let (m, s, vp) = (loads(&k), loads_sequential(&k), torques_virtual_power(&k));
@@ -1159,100 +855,17 @@ fn closed_form_3rrr_poses_close_the_loops_in_the_urdf() {
 }
 
 /// The twists of [`link_motions`] and the rates of [`energy_rates`] against central differences
-/// (h = 1e-5) of the model's forward kinematics and of [`energies`] along an arbitrary smooth
+/// (h = 1e-5) of the model's forward kinematics and of `common::link_energy::energies` along an arbitrary smooth
 /// path of every joint of this URDF (the tree, with its fixed weld): second-order differences,
 /// truncation ~1e-10 × the third derivative, rounding ε / h ≈ 1e-11: bound 1e-6 of each scale.
 #[test]
 fn closed_form_3rrr_link_motions_are_the_derivatives_of_the_poses() {
     let model = Model::from_urdf_file(robots().join("planar_3rrr.urdf")).unwrap();
-    let g = Vector3::new(0.0, -G, 0.0);
-    let path = |t: f64| {
-        let n = model.joints.len();
-        let mut s = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for j in 0..n {
-            let (w, a, p) = (1.3 + 0.7 * j as f64, 0.4 + 0.1 * j as f64, 0.3 * j as f64);
-            s.0[j] = a * (w * t + p).sin() + 0.05 * j as f64;
-            s.1[j] = a * w * (w * t + p).cos();
-            s.2[j] = -a * w * w * (w * t + p).sin();
-        }
-        s
-    };
-    let at = |t: f64| {
-        let (q, qd, qdd) = path(t);
-        link_motions(&model, &q, &qd, &qdd)
-    };
-    let h = 1e-5;
-    let mut c = Compare::new("planar_3rrr.urdf: link motions vs differences");
-    for t in samples(21, 0.0, 2.0) {
-        let (m, mp, mm) = (at(t), at(t + h), at(t - h));
-        for i in 1..model.links.len() {
-            let name = &model.links[i].name;
-            let dp = (mp[i].pose.translation.vector - mm[i].pose.translation.vector) / (2.0 * h);
-            let dr =
-                (mp[i].pose.rotation * mm[i].pose.rotation.inverse()).scaled_axis() / (2.0 * h);
-            let dv = (mp[i].v - mm[i].v) / (2.0 * h);
-            let dw = (mp[i].w - mm[i].w) / (2.0 * h);
-            c.add(&format!("{name} v"), t, (m[i].v - dp).norm(), m[i].v.norm());
-            c.add(
-                &format!("{name} omega"),
-                t,
-                (m[i].w - dr).norm(),
-                m[i].w.norm(),
-            );
-            c.add(&format!("{name} a"), t, (m[i].a - dv).norm(), m[i].a.norm());
-            c.add(
-                &format!("{name} alpha"),
-                t,
-                (m[i].dw - dw).norm(),
-                m[i].dw.norm(),
-            );
-        }
-        let (dt, dv) = energy_rates(&model, &m, &g);
-        let ((tp, vp), (tm, vm)) = (energies(&model, &mp, &g), energies(&model, &mm, &g));
-        c.scalar("dT/dt", t, (tp - tm) / (2.0 * h), dt);
-        c.scalar("dV/dt", t, (vp - vm) / (2.0 * h), dv);
-    }
-    c.set_tol(1e-6);
-    c.finish();
+    check_link_motions(&model, "planar_3rrr.urdf", &Vector3::new(0.0, -G, 0.0));
 }
 
 // ---------------------------------------------------------------------------------------------
 // The simulator against the closed form.
-
-/// The determinate in-plane part of a pin's (or a driver's, or a closure's) wrench: the in-plane
-/// force, and the moment about Z (the driver's torque, also its actuation; zero at a passive pin,
-/// measured against the row `moment_scale`).
-fn check_pin(
-    c: &mut Compare,
-    name: &str,
-    t: f64,
-    w: &JointWrench,
-    force: V2,
-    torque: Option<f64>,
-    moment_scale: &str,
-) {
-    c.planar(&format!("{name} in-plane force"), t, &w.force_world, force);
-    match torque {
-        Some(tau) => {
-            c.scalar(&format!("{name} torque z"), t, w.torque_world.z, tau);
-            c.scalar(&format!("{name} actuation"), t, w.actuation, tau);
-        }
-        None => {
-            c.zero(
-                &format!("{name} torque z (passive)"),
-                t,
-                w.torque_world.z,
-                moment_scale,
-            );
-            c.zero(
-                &format!("{name} actuation (passive)"),
-                t,
-                w.actuation,
-                moment_scale,
-            );
-        }
-    }
-}
 
 /// Every out-of-plane component of the loops' joints and closures: indeterminate.
 fn indeterminate_expected() -> Vec<(String, String)> {
@@ -1289,7 +902,7 @@ fn planar_3rrr_against_its_own_inverse_dynamics() {
     let platform = model.link_index("platform").unwrap();
     let tau_row = "torque scale (largest |tau_i|)";
 
-    let mut c = Compare::new("planar_3rrr.toml");
+    let mut c = Compare::new("planar_3rrr.toml", REL_TOL);
     let mut steps = 0;
     sim.run(|r| {
         steps += 1;

@@ -5,6 +5,7 @@ pub mod cli;
 pub mod link_energy;
 pub mod loops;
 pub mod pinocchio;
+pub mod planar;
 pub mod seed_actuator;
 pub mod seed_laws;
 
