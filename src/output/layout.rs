@@ -41,16 +41,13 @@ impl SceneBounds {
     }
 
     /// The robot's box over the run: prescribed laws sampled at 33 instants, free joints at
-    /// their initial positions.
+    /// their initial positions (a run with free joints widens it with its own poses as it
+    /// goes: [`SceneBounds::grow`], [`refit_view`]).
     pub fn of_run(model: &Model, scenario: &Scenario) -> SceneBounds {
         const SAMPLES: usize = 33;
-        let mut min = Vector3::repeat(f64::INFINITY);
-        let mut max = Vector3::repeat(f64::NEG_INFINITY);
-        let mut grow = |p: Vector3<f64>| {
-            if p.iter().all(|v| v.is_finite()) {
-                min = min.inf(&p);
-                max = max.sup(&p);
-            }
+        let mut b = SceneBounds {
+            min: Vector3::repeat(f64::INFINITY),
+            max: Vector3::repeat(f64::NEG_INFINITY),
         };
         for s in 0..SAMPLES {
             let t = scenario.duration * s as f64 / (SAMPLES - 1) as f64;
@@ -63,39 +60,100 @@ impl SceneBounds {
                     Drive::Effort { q0, .. } => *q0,
                 })
                 .collect();
-            let poses = model.forward_kinematics(&q);
-            for (link, pose) in model.links.iter().zip(&poses) {
-                grow(pose.translation.vector);
-                for v in &link.visuals {
-                    let half = match &v.geometry {
-                        Geometry::Box { size } => size / 2.0,
-                        Geometry::Cylinder { radius, length } => {
-                            Vector3::new(*radius, *radius, length / 2.0)
-                        }
-                        Geometry::Capsule { radius, length } => {
-                            Vector3::new(*radius, *radius, length / 2.0 + radius)
-                        }
-                        Geometry::Sphere { radius } => Vector3::repeat(*radius),
-                        Geometry::Mesh { .. } => Vector3::zeros(),
-                    };
-                    let at = pose * v.origin;
-                    // The eight corners of the primitive's own box.
-                    for c in 0..8 {
-                        let corner = Vector3::new(
-                            if c & 1 == 0 { -half.x } else { half.x },
-                            if c & 2 == 0 { -half.y } else { half.y },
-                            if c & 4 == 0 { -half.z } else { half.z },
-                        );
-                        grow((at * nalgebra::Point3::from(corner)).coords);
+            b.grow(model, &model.forward_kinematics(&q));
+        }
+        if !b.min.x.is_finite() {
+            b.min = Vector3::zeros();
+            b.max = Vector3::zeros();
+        }
+        b
+    }
+
+    /// Widens the box to hold the links at `poses`: their frame origins and the corners of
+    /// their visuals' primitive boxes (a mesh by its origin).
+    pub fn grow(&mut self, model: &Model, poses: &[nalgebra::Isometry3<f64>]) {
+        let mut grow = |p: Vector3<f64>| {
+            if p.iter().all(|v| v.is_finite()) {
+                self.min = self.min.inf(&p);
+                self.max = self.max.sup(&p);
+            }
+        };
+        for (link, pose) in model.links.iter().zip(poses) {
+            grow(pose.translation.vector);
+            for v in &link.visuals {
+                let half = match &v.geometry {
+                    Geometry::Box { size } => size / 2.0,
+                    Geometry::Cylinder { radius, length } => {
+                        Vector3::new(*radius, *radius, length / 2.0)
                     }
+                    Geometry::Capsule { radius, length } => {
+                        Vector3::new(*radius, *radius, length / 2.0 + radius)
+                    }
+                    Geometry::Sphere { radius } => Vector3::repeat(*radius),
+                    Geometry::Mesh { .. } => Vector3::zeros(),
+                };
+                let at = pose * v.origin;
+                // The eight corners of the primitive's own box.
+                for c in 0..8 {
+                    let corner = Vector3::new(
+                        if c & 1 == 0 { -half.x } else { half.x },
+                        if c & 2 == 0 { -half.y } else { half.y },
+                        if c & 4 == 0 { -half.z } else { half.z },
+                    );
+                    grow((at * nalgebra::Point3::from(corner)).coords);
                 }
             }
         }
-        if !min.x.is_finite() {
-            min = Vector3::zeros();
-            max = Vector3::zeros();
-        }
-        SceneBounds { min, max }
+    }
+}
+
+/// The 3-D panel's camera for a robot in `b`: looking at its centre from 3.5 radii.
+fn camera_state(b: &SceneBounds) -> Value {
+    let (r, c) = (b.radius(), b.center());
+    json!({
+        "perspective": true,
+        "distance": 3.5 * r,
+        "phi": 72.0,
+        "thetaOffset": 40.0,
+        "target": [0.0, 0.0, 0.0],
+        "targetOffset": [c.x, c.y, c.z],
+        "targetOrientation": [0.0, 0.0, 0.0, 1.0],
+        "fovy": 45.0,
+        "near": 0.001 * r,
+        "far": 1000.0 * r
+    })
+}
+
+/// The floor grid under a robot in `b`, 10 divisions per metre of its size.
+fn grid_layer(b: &SceneBounds) -> Value {
+    let c = b.center();
+    let grid_size = (4.0 * b.radius()).max(0.5);
+    json!({
+        "visible": true,
+        "frameLocked": true,
+        "label": "Grid",
+        "instanceId": "grid",
+        "layerId": "foxglove.Grid",
+        "frameId": "world",
+        "size": grid_size,
+        "divisions": (grid_size * 10.0).round().clamp(10.0, 100.0),
+        "lineWidth": 1,
+        "color": "#248eff40",
+        "position": [c.x, c.y, b.min.z],
+        "rotation": [0, 0, 0],
+        "order": 1
+    })
+}
+
+/// Frames a written layout's 3-D panel on the box `b` (the camera and the floor grid): for a
+/// run whose free joints took the robot beyond what was known when the layout was made.
+pub fn refit_view(layout: &mut Value, b: &SceneBounds) {
+    if let Some(panel) = layout
+        .get_mut("configById")
+        .and_then(|c| c.get_mut("3D!kinetostat"))
+    {
+        panel["cameraState"] = camera_state(b);
+        panel["layers"]["grid"] = grid_layer(b);
     }
 }
 
@@ -164,6 +222,9 @@ pub struct LayoutSpec<'a> {
     pub analytic: bool,
     /// The file has the seed's `/analytic/lagrange`.
     pub lagrange: bool,
+    /// The file has `/analytic/joint_states`: the reference's own motion of the free joints
+    /// (runs whose reference integrates one).
+    pub motion: bool,
     /// The joint whose reaction components are plotted.
     pub reaction_joint: usize,
 }
@@ -262,27 +323,13 @@ pub fn layout(spec: &LayoutSpec) -> Value {
     let model = spec.model;
     let b = &spec.bounds;
     let r = b.radius();
-    let c = b.center();
     let mut config = serde_json::Map::new();
     let moving: Vec<usize> = (0..model.joints.len())
         .filter(|&j| model.joints[j].kind != JointKind::Fixed)
         .collect();
-    // The grid: the floor under the robot, 10 divisions per metre of its size.
-    let grid_size = (4.0 * r).max(0.5);
     let three_d = json!({
         "foxglovePanelTitle": format!("{}: links, load and joint reaction forces", model.name),
-        "cameraState": {
-            "perspective": true,
-            "distance": 3.5 * r,
-            "phi": 72.0,
-            "thetaOffset": 40.0,
-            "target": [0.0, 0.0, 0.0],
-            "targetOffset": [c.x, c.y, c.z],
-            "targetOrientation": [0.0, 0.0, 0.0, 1.0],
-            "fovy": 45.0,
-            "near": 0.001 * r,
-            "far": 1000.0 * r
-        },
+        "cameraState": camera_state(b),
         "followMode": "follow-none",
         "followTf": "world",
         "scene": {
@@ -299,23 +346,7 @@ pub fn layout(spec: &LayoutSpec) -> Value {
             "/labels": { "visible": moving.len() <= MAX_LABELLED_JOINTS },
             "/tf": { "visible": true }
         },
-        "layers": {
-            "grid": {
-                "visible": true,
-                "frameLocked": true,
-                "label": "Grid",
-                "instanceId": "grid",
-                "layerId": "foxglove.Grid",
-                "frameId": "world",
-                "size": grid_size,
-                "divisions": (grid_size * 10.0).round().clamp(10.0, 100.0),
-                "lineWidth": 1,
-                "color": "#248eff40",
-                "position": [c.x, c.y, b.min.z],
-                "rotation": [0, 0, 0],
-                "order": 1
-            }
-        }
+        "layers": { "grid": grid_layer(b) }
     });
     config.insert("3D!kinetostat".into(), three_d);
 
@@ -470,22 +501,34 @@ pub fn layout(spec: &LayoutSpec) -> Value {
     // Joint positions.
     let mut state_ids = Vec::new();
     if !moving.is_empty() {
-        let paths: Vec<Value> = moving
-            .iter()
-            .take(10)
-            .map(|&j| {
-                series(
-                    format!("/joint_states.joints[{j}].position"),
-                    &model.joints[j].name,
-                )
-            })
-            .collect();
-        let title = if moving.len() > 10 {
-            "Joint positions (rad or m), the first 10 moving joints"
-        } else {
-            "Joint positions (rad or m)"
+        // A free joint's motion is what its run computes: shown against the reference's own
+        // (dots), where the file has it.
+        let mut paths: Vec<Value> = Vec::new();
+        let mut against = false;
+        for &j in moving.iter().take(10) {
+            let name = &model.joints[j].name;
+            paths.push(series(format!("/joint_states.joints[{j}].position"), name));
+            if spec.motion && matches!(spec.scenario.drives[j], Drive::Effort { .. }) {
+                paths.push(reference_series(
+                    format!("/analytic/joint_states.joints[{j}].position"),
+                    &format!("{name} ref"),
+                ));
+                against = true;
+            }
+        }
+        let title = match (moving.len() > 10, against) {
+            (false, false) => "Joint positions (rad or m)".to_string(),
+            (true, false) => "Joint positions (rad or m), the first 10 moving joints".to_string(),
+            (more, true) => format!(
+                "Joint positions (rad or m){}; free joints' reference dotted",
+                if more {
+                    ", the first 10 moving joints"
+                } else {
+                    ""
+                }
+            ),
         };
-        config.insert("Plot!joint_positions".into(), plot(title, paths));
+        config.insert("Plot!joint_positions".into(), plot(&title, paths));
         state_ids.push("Plot!joint_positions".to_string());
     }
 

@@ -339,3 +339,69 @@ fn a_free_joint_beside_the_free_loop_follows_the_reference() {
         assert!(m.power < 1e-10 * m.power_scale, "{m:?}");
     }
 }
+
+/// What the viewer opens for a free closed chain: the joint positions plotted against the
+/// reference's own motion, and a 3-D view framed on where the links went during the run (the
+/// layout is made before the run, when only the start pose of a free joint is known, and framed
+/// again at its end). Every link origin of the run, by the model's kinematics at the simulated
+/// positions, lies within the camera's sphere: the target and the distance / 3.5 the layout
+/// frames (`output::layout`).
+#[test]
+fn the_free_runs_layout_shows_its_motion_and_frames_it() {
+    use crate::common::cli::{TempDir, kinetostat, repo, text};
+    let dir = TempDir::new("free-layout");
+    let out = dir.path().join("swing.mcap");
+    let o = kinetostat(
+        dir.path(),
+        &[
+            "simulate",
+            "--scenario",
+            repo("robots/four_bar_swing.toml").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("swing.layout.json")).unwrap(),
+    )
+    .unwrap();
+    let config = &layout["configById"];
+    let paths: Vec<&str> = config["Plot!joint_positions"]["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["value"].as_str().unwrap())
+        .collect();
+    for j in 0..3 {
+        assert!(
+            paths.contains(&format!("/analytic/joint_states.joints[{j}].position").as_str()),
+            "{paths:?}"
+        );
+    }
+    let camera = &config["3D!kinetostat"]["cameraState"];
+    let radius = camera["distance"].as_f64().unwrap() / 3.5;
+    let c: Vec<f64> = camera["targetOffset"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let centre = nalgebra::Vector3::new(c[0], c[1], c[2]);
+    let f = ScenarioFile::read(&robots().join("four_bar_swing.toml")).unwrap();
+    let model = Arc::new(f.model);
+    let mut sim = Simulation::new(model.clone(), f.scenario).unwrap();
+    let mut farthest: f64 = 0.0;
+    sim.run(|r| {
+        let q: Vec<f64> = r.joints.iter().map(|s| s.position).collect();
+        for p in model.forward_kinematics(&q) {
+            farthest = farthest.max((p.translation.vector - centre).norm());
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert!(
+        farthest <= radius,
+        "a link origin {farthest} m from the view's centre, radius {radius} m"
+    );
+}

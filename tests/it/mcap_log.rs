@@ -990,6 +990,7 @@ fn the_shipped_seed_layout_is_the_generated_one() {
         bounds: kinetostat::output::layout::SceneBounds::of_run(&f.model, &f.scenario),
         analytic: true,
         lagrange: true,
+        motion: false,
         reaction_joint: kinetostat::output::layout::default_reaction_joint(&f.model),
     };
     let want =

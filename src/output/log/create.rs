@@ -202,6 +202,7 @@ impl LogWriter {
         }
         let bounds = SceneBounds::of_run(model, setup.scenario);
         let arrows = ArrowScale::of_run(model, setup.scenario, &bounds);
+        let mut refit = None;
         if setup.layout {
             let spec = crate::output::layout::LayoutSpec {
                 model,
@@ -209,19 +210,34 @@ impl LogWriter {
                 bounds,
                 analytic: setup.analytic,
                 lagrange,
+                motion: motion_channels.is_some(),
                 reaction_joint: setup
                     .reaction_joint
                     .unwrap_or_else(|| crate::output::layout::default_reaction_joint(model)),
             };
             let layout_file = crate::output::layout::layout_path(&path);
-            let text = serde_json::to_string_pretty(&crate::output::layout::layout(&spec))
-                .expect("a layout is JSON");
+            let layout = crate::output::layout::layout(&spec);
+            let text = serde_json::to_string_pretty(&layout).expect("a layout is JSON");
             std::fs::write(&layout_file, text + "\n").map_err(|e| {
                 log_error(
                     &path,
                     format!("cannot write the layout {}: {e}", layout_file.display()),
                 )
             })?;
+            if setup
+                .scenario
+                .drives
+                .iter()
+                .any(|d| matches!(d, crate::drive::scenario::Drive::Effort { .. }))
+            {
+                refit = Some(Refit {
+                    model: model.clone(),
+                    file: layout_file,
+                    layout,
+                    made_for: bounds,
+                    bounds,
+                });
+            }
         }
         let mut scene_entity = vec![None; model.links.len()];
         for l in setup
@@ -241,6 +257,7 @@ impl LogWriter {
             scene_entity[l] = Some(e);
         }
         let mut log = LogWriter {
+            refit,
             writer,
             path: path.clone(),
             channels: Channels {

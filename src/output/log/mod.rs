@@ -312,8 +312,21 @@ struct Channels {
     closure: Vec<(u16, Option<(u16, u16)>)>,
 }
 
+/// A layout to frame again when the run ends: a run with free joints goes where no law said
+/// beforehand, so the 3-D panel is fitted to the link poses it logged.
+struct Refit {
+    model: Model,
+    file: PathBuf,
+    layout: serde_json::Value,
+    /// The box the layout was made for, and the one the run has filled so far.
+    made_for: SceneBounds,
+    bounds: SceneBounds,
+}
+
 /// The file and the message builders; lives on the writer thread once the file is set up.
 struct LogWriter {
+    /// The layout to frame again at the end, for a run with free joints.
+    refit: Option<Refit>,
     writer: mcap::Writer<BufWriter<File>>,
     path: PathBuf,
     channels: Channels,

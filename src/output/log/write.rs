@@ -156,6 +156,9 @@ impl LogWriter {
         scene: bool,
     ) -> Result<()> {
         let t = r.time;
+        if let Some(refit) = self.refit.as_mut().filter(|_| scene) {
+            refit.bounds.grow(&refit.model, &r.link_poses);
+        }
         // /tf
         let ts = stamp(t);
         let mut tf_msg = std::mem::take(&mut self.tf_msg);
@@ -322,6 +325,19 @@ impl LogWriter {
     /// Finishes the file (summary, indexes) and returns the number of messages written.
     pub(super) fn finish(mut self) -> Result<u64> {
         self.writer.finish().map_err(|e| log_error(&self.path, e))?;
+        // The layout framed on where the run went, if it left the box the layout was made for.
+        if let Some(mut refit) = self.refit.take()
+            && (refit.bounds.min != refit.made_for.min || refit.bounds.max != refit.made_for.max)
+        {
+            crate::output::layout::refit_view(&mut refit.layout, &refit.bounds);
+            let text = serde_json::to_string_pretty(&refit.layout).expect("a layout is JSON");
+            std::fs::write(&refit.file, text + "\n").map_err(|e| {
+                log_error(
+                    &self.path,
+                    format!("cannot write the layout {}: {e}", refit.file.display()),
+                )
+            })?;
+        }
         Ok(self.messages)
     }
 }
