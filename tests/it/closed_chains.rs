@@ -91,9 +91,10 @@ const POS_TOL: f64 = 1e-10;
 
 /// The tool's orientation over the parallelogram arm's run (rad): the issue's bound, asserted as
 /// stated. The tool's angle is θ1 + q_elbow, with q_elbow = −θ1 from the loop solve, so its error
-/// is the loop solve's. A solve that stops as soon as the residual is below 1e-12 m can leave up
-/// to 1e-12 / 0.25 m = 4e-12 rad through the forearm's 0.25 m lever; the bound holds only where
-/// Newton's last, quadratically converging iteration lands at rounding (~1e-15 rad).
+/// is the loop solve's. A solve that stopped as soon as the residual is below 1e-12 m could
+/// leave up to 1e-12 / 0.25 m = 4e-12 rad through the forearm's 0.25 m lever; the stated solve
+/// goes on while each iteration at least halves the residual (docs/closed-chains.md, "What a
+/// step does"), which lands at rounding (~1e-15 rad), and that is what this bound holds it to.
 const TOOL_LEVEL_TOL: f64 = 1e-12;
 
 /// The closures' gap at the reported positions (the distance between each closure's two frame
@@ -1846,6 +1847,12 @@ fn a_mimic_standing_in_for_the_loop_is_switched_off() {
         .unwrap();
         out
     };
+    // Against the closed form (the matrix method), as the plain four-bar is.
+    check_four_bar(
+        &simulate(read(&switched).unwrap()),
+        fb_constant,
+        "four_bar.toml with the URDF's mimic switched off",
+    );
     let a = torques(read(&switched).unwrap());
     let b = torques(ScenarioFile::read(&robots().join("four_bar.toml")).unwrap());
     assert_eq!(a.len(), b.len());
@@ -2043,6 +2050,12 @@ fn a_universal_closure_leaves_the_planar_loads_as_they_were() {
     let sim = Simulation::new(model, f.scenario.clone()).unwrap();
     let m = sim.mobility().unwrap();
     assert_eq!((m.constraints, m.rank, m.redundant, m.dof), (4, 2, 2, 1));
+    // Against the closed form (the matrix method): the in-plane loads are the revolute's.
+    check_four_bar(
+        &simulate(read(&universal)),
+        fb_constant,
+        "four_bar.toml with a universal closure",
+    );
     let (tau_u, _) = crank_torques_and_runs(f);
     let (tau, _) = crank_torques_and_runs(read(&toml));
     let worst = tau
