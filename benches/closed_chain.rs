@@ -1,8 +1,9 @@
 //! Per-step cost of a driven closed chain against the same tree without its closures, in one
-//! run: each example of `robots/` as given (the loop solve, the closure wrenches and the second
-//! Newton–Euler pass), and the same URDF with the closures removed and the loop's passive joints
-//! prescribed instead (a smooth law each), which is the tree's own cost. The goal is a
-//! ratio of at most 2. Also the two examples whose loops move freely, as they are.
+//! run: each example of `robots/` as given (the loop solve, the closure wrenches and what they
+//! add to the joints' wrenches), and the same URDF with the closures removed and the loop's
+//! passive joints prescribed instead (a smooth law each), which is the tree's own cost. The
+//! issue's goal is a ratio of at most 2. Also the two examples whose loops move freely, as
+//! they are.
 
 mod common;
 

@@ -106,6 +106,64 @@ pub fn link_motions(
     qdd: &[f64],
     out: &mut Vec<LinkMotion>,
 ) {
+    link_motions_at_origins(model, poses, qd, qdd, out);
+    centres_of_mass(model, poses, out);
+}
+
+/// Each link's centre of mass and its acceleration, from the link's motion at its origin.
+pub fn centres_of_mass(model: &Model, poses: &[Isometry3<f64>], out: &mut [LinkMotion]) {
+    for (i, link) in model.links.iter().enumerate() {
+        let rc = poses[i].rotation * link.com;
+        let m = &mut out[i];
+        m.com = poses[i].translation.vector + rc;
+        m.com_acc = m.origin_acc + m.angacc.cross(&rc) + m.angvel.cross(&m.angvel.cross(&rc));
+    }
+}
+
+/// The links' motions at their origins after the joints' accelerations change by `delta`
+/// (one entry per joint, most of them zero), the velocities unchanged: the accelerations are
+/// linear in q̈, and each joint adds its axis's acceleration field to the links it carries
+/// (`work`: one entry per link).
+pub fn add_accelerations(
+    model: &Model,
+    poses: &[Isometry3<f64>],
+    delta: impl Fn(usize) -> f64,
+    work: &mut Vec<(Vector3<f64>, Vector3<f64>)>,
+    out: &mut [LinkMotion],
+) {
+    work.clear();
+    work.resize(model.links.len(), (Vector3::zeros(), Vector3::zeros()));
+    for (j, joint) in model.joints.iter().enumerate() {
+        let (p, c) = (joint.parent, joint.child);
+        let (dal, da) = work[p];
+        let dq = delta(j);
+        if dq == 0.0 && dal == Vector3::zeros() && da == Vector3::zeros() {
+            continue;
+        }
+        let r = poses[c].translation.vector - poses[p].translation.vector;
+        let axis = poses[c].rotation * joint.axis;
+        let mut al = dal;
+        let mut a = da + dal.cross(&r);
+        match joint.kind {
+            JointKind::Fixed => {}
+            JointKind::Revolute | JointKind::Continuous => al += axis * dq,
+            JointKind::Prismatic => a += axis * dq,
+        }
+        work[c] = (al, a);
+        out[c].angacc += al;
+        out[c].origin_acc += a;
+    }
+}
+
+/// [`link_motions`] without the centres of mass: each link's angular velocity, angular
+/// acceleration and its frame origin's acceleration (`com`, `com_acc` left at zero).
+pub fn link_motions_at_origins(
+    model: &Model,
+    poses: &[Isometry3<f64>],
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut Vec<LinkMotion>,
+) {
     out.clear();
     out.resize(model.links.len(), LinkMotion::default());
     for (j, joint) in model.joints.iter().enumerate() {
@@ -130,12 +188,6 @@ pub fn link_motions(
         out[c].origin_acc = a;
         out[c].angvel = w;
         out[c].angacc = al;
-    }
-    for (i, link) in model.links.iter().enumerate() {
-        let rc = poses[i].rotation * link.com;
-        let m = &mut out[i];
-        m.com = poses[i].translation.vector + rc;
-        m.com_acc = m.origin_acc + m.angacc.cross(&rc) + m.angvel.cross(&m.angvel.cross(&rc));
     }
 }
 
@@ -196,6 +248,38 @@ pub fn reactions(
             actuation,
             limit: 0.0,
         };
+    }
+}
+
+/// Adds what the loads `loads` alone put on the tree's joints to `out` (every joint's wrench
+/// under the other loads, from [`reactions`]). The backward pass is linear in the loads, so a
+/// load on link L at P changes exactly the joints between the root and L, each by the load
+/// moved to that joint's origin: the same numbers as [`reactions`] with the loads included,
+/// without passing through the links' inertia again.
+pub fn superpose(
+    model: &Model,
+    poses: &[Isometry3<f64>],
+    loads: &[AppliedLoad],
+    out: &mut [JointWrench],
+) {
+    for l in loads {
+        let mut link = l.link;
+        while let Some(j) = model.links[link].parent_joint {
+            let joint = &model.joints[j];
+            let pose = &poses[joint.child];
+            let w = &mut out[j];
+            w.force_world -= l.force;
+            w.torque_world -= (l.point - pose.translation.vector).cross(&l.force) + l.torque;
+            let rt = pose.rotation.inverse();
+            w.force = rt * w.force_world;
+            w.torque = rt * w.torque_world;
+            w.actuation = match joint.kind {
+                JointKind::Fixed => 0.0,
+                JointKind::Revolute | JointKind::Continuous => w.torque.dot(&joint.axis),
+                JointKind::Prismatic => w.force.dot(&joint.axis),
+            };
+            link = joint.parent;
+        }
     }
 }
 

@@ -1315,6 +1315,19 @@ fn slider_crank_spinning_up() {
     check_slider_crank(&run_text(&text), sc_spin_up, "slider-crank spinning up");
 }
 
+/// The slider-crank at a step fifty times longer (half a radian of crank a step): the
+/// kinematics are solved at each instant, so every step still matches the closed form. The
+/// predictor is then coarse and Newton refactors its Jacobian on the way, which must not touch
+/// what the instant's loads are solved with (it did once: errors of 0.5 relative at t = 0.6).
+#[test]
+fn slider_crank_at_a_long_step() {
+    let text = std::fs::read_to_string(robots().join("slider_crank.toml")).unwrap();
+    let text = replaced(&text, "dt = 1e-3", "dt = 0.05");
+    let run = run_text(&text);
+    assert_eq!(run.steps.len(), 21);
+    check_slider_crank(&run, sc_constant, "slider-crank at dt = 0.05 s");
+}
+
 fn replaced(text: &str, from: &str, to: &str) -> String {
     assert!(text.contains(from), "{from:?} is not in the text");
     text.replace(from, to)

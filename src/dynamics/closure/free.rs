@@ -270,7 +270,7 @@ impl Loops {
         loads: &mut Vec<AppliedLoad>,
         closures: &mut Vec<JointWrench>,
     ) {
-        self.apply(poses, &self.lambda, loads, closures);
+        self.apply(poses, self.lambda.as_slice(), loads, closures);
     }
 }
 

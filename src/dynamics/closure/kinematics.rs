@@ -74,6 +74,7 @@ pub(super) fn rows(c: &Closure) -> Vec<Row> {
 }
 
 /// One closure's frames at some link poses.
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Frames {
     pub(super) a: Isometry3<f64>,
     pub(super) b: Isometry3<f64>,
@@ -182,12 +183,14 @@ fn point_acc(m: &LinkMotion, origin: &Vector3<f64>, p: &Vector3<f64>) -> Vector3
 }
 
 /// The time derivative of every row's ψ for one closure, given the links' motions (with
-/// whatever accelerations they were computed from) and the relative twist at P (ω_rel,
-/// v_rel), in row order.
+/// whatever accelerations they were computed from), the rows' world directions `dirs` and the
+/// relative twist at P (ω_rel, v_rel), in row order.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn psi_dot(
     c: &Closure,
     rows: &[Row],
     frames: &Frames,
+    dirs: &[Vector3<f64>],
     poses: &[Isometry3<f64>],
     motions: &[LinkMotion],
     rel: (Vector3<f64>, Vector3<f64>),
@@ -200,20 +203,13 @@ pub(super) fn psi_dot(
     let alpha_rel = mb.angacc - ma.angacc;
     let (w_rel, v_rel) = rel;
     let wa = ma.angvel;
-    for &row in rows {
+    for (&row, e) in rows.iter().zip(dirs) {
         let x = match row {
-            Row::Force(_) => {
-                let d = frames.direction(c, row);
-                d.dot(&acc_rel) + 2.0 * wa.cross(&d).dot(&v_rel)
-            }
-            Row::Moment(_) => {
-                let e = frames.direction(c, row);
-                e.dot(&alpha_rel) + wa.cross(&e).dot(&w_rel)
-            }
+            Row::Force(_) => e.dot(&acc_rel) + 2.0 * wa.cross(e).dot(&v_rel),
+            Row::Moment(_) => e.dot(&alpha_rel) + wa.cross(e).dot(&w_rel),
             Row::UniversalMoment => {
                 let a = frames.a.rotation * c.axis;
                 let b = frames.b.rotation * c.axis2;
-                let e = b.cross(&a);
                 let e_dot = mb.angvel.cross(&b).cross(&a) + b.cross(&wa.cross(&a));
                 e.dot(&alpha_rel) + e_dot.dot(&w_rel)
             }

@@ -4,10 +4,12 @@
 //! dependent joint's axial load Q_d. The closure wrenches (parent link on child link at P,
 //! one component per constraint row) add `−(G_dᵀ λ)` to it, and what remains must be what acts
 //! on the joint besides its links' inertia: its applied effort less its damping, τ_d. So
-//! `G_dᵀ λ = Q_d − τ_d`, solved with the SVD of G_d the rates were solved with: uniquely where
-//! the constraints are independent, otherwise the minimum-norm λ. The final pass applies λ to
-//! both links of each closure, and every joint's wrench, the drivers' actuations included, is
-//! the tree's answer under them.
+//! `G_dᵀ λ = Q_d − τ_d`, solved with the QR factors of G_d the rates were solved with: uniquely
+//! where the constraints are independent, otherwise the minimum-norm λ. λ acts on both links
+//! of each closure, and every joint's wrench, the drivers' actuations included, is the tree's
+//! answer under them: the backward pass is linear in the loads, so what λ adds is added to the
+//! first pass's wrenches (`wrench::superpose`) on the joints between the root and the
+//! closures' links.
 
 use super::Loops;
 use super::kinematics::{Frames, Row};
@@ -15,7 +17,7 @@ use super::{Indeterminate, names};
 use crate::dynamics::wrench::{AppliedLoad, JointWrench, LinkMotion};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+use nalgebra::{DMatrix, Isometry3, Vector3};
 
 const COMPONENTS: [&str; 6] = [
     "force x", "force y", "force z", "torque x", "torque y", "torque z",
@@ -27,17 +29,36 @@ impl Loops {
     pub(super) fn apply(
         &self,
         poses: &[Isometry3<f64>],
-        lambda: &DVector<f64>,
+        lambda: &[f64],
+        out: &mut Vec<AppliedLoad>,
+        wrenches: &mut Vec<JointWrench>,
+    ) {
+        let frames: Vec<Frames> = self.closures.iter().map(|c| Frames::at(c, poses)).collect();
+        let dirs: Vec<Vector3<f64>> = self
+            .closures
+            .iter()
+            .zip(&self.rows)
+            .zip(&frames)
+            .flat_map(|((c, rows), f)| rows.iter().map(move |&r| f.direction(c, r)))
+            .collect();
+        self.apply_at(&frames, &dirs, lambda, out, wrenches);
+    }
+
+    /// [`Loops::apply`] with the closures' frames and their rows' world directions given.
+    fn apply_at(
+        &self,
+        frames: &[Frames],
+        dirs: &[Vector3<f64>],
+        lambda: &[f64],
         out: &mut Vec<AppliedLoad>,
         wrenches: &mut Vec<JointWrench>,
     ) {
         wrenches.clear();
         let mut k = 0;
-        for (c, rows) in self.closures.iter().zip(&self.rows) {
-            let f = Frames::at(c, poses);
+        for ((c, rows), f) in self.closures.iter().zip(&self.rows).zip(frames) {
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
             for &row in rows {
-                let d = f.direction(c, row);
+                let d = dirs[k];
                 match row {
                     Row::Force(_) => force += d * lambda[k],
                     _ => torque += d * lambda[k],
@@ -72,33 +93,34 @@ impl Loops {
     /// The closure wrenches of the instant whose rates were last solved ([`Loops::rates`]):
     /// `tree` holds the tree's wrenches without them (from `wrench::reactions`), `qd` the
     /// joints' velocities. The closures' loads are appended to `loads` and their wrenches
-    /// written to `closures`; the caller runs the tree's pass again with the loads.
-    #[allow(clippy::too_many_arguments)]
+    /// written to `closures` (at the rates' poses); the caller adds what the loads do to the
+    /// tree's joints (`wrench::superpose`).
     pub(crate) fn solve_loads(
-        &self,
+        &mut self,
         model: &Model,
-        poses: &[Isometry3<f64>],
         tree: &[JointWrench],
         qd: &[f64],
         t: f64,
         loads: &mut Vec<AppliedLoad>,
         closures: &mut Vec<JointWrench>,
     ) -> Result<()> {
-        let factor = self
-            .factor
-            .as_ref()
-            .expect("the rates are solved before the loads");
-        let mut b = DVector::zeros(self.dependent.len());
-        for (i, &j) in self.dependent.iter().enumerate() {
+        debug_assert!(self.factored, "the rates are solved before the loads");
+        let mut b = std::mem::take(&mut self.load_rhs);
+        b.clear();
+        for &j in &self.dependent {
             let acting = self.effort(j, t)? - model.joints[j].damping * qd[j];
-            b[i] = tree[j].actuation - acting;
+            b.push(tree[j].actuation - acting);
         }
-        let Some(lambda) = factor.min_norm(&b) else {
+        let mut lambda = std::mem::take(&mut self.load_lambda);
+        let solved = self.factor.min_norm(&b, &mut lambda);
+        self.load_rhs = b;
+        if !solved {
+            self.load_lambda = lambda;
             return Err(Error::scenario(
                 "closures",
                 "the closure wrenches' solve failed",
             ));
-        };
+        }
         if lambda.iter().any(|x| !x.is_finite()) {
             return Err(Error::Diverged {
                 step: 0,
@@ -109,7 +131,13 @@ impl Loops {
                 ),
             });
         }
-        self.apply(poses, &lambda, loads, closures);
+        // At the poses of the rates' solve: its frames and directions.
+        let w = self
+            .work_solve
+            .as_ref()
+            .expect("the solve's buffers are back");
+        self.apply_at(&w.frames, &w.dirs, &lambda, loads, closures);
+        self.load_lambda = lambda;
         Ok(())
     }
 
@@ -134,7 +162,7 @@ impl Loops {
         for &i in order.iter().take(redundant) {
             let v = eig.eigenvectors.column(i).into_owned();
             let (mut loads, mut own) = (Vec::new(), Vec::new());
-            self.apply(poses, &v, &mut loads, &mut own);
+            self.apply(poses, v.as_slice(), &mut loads, &mut own);
             let mut tree = Vec::new();
             crate::dynamics::wrench::reactions(
                 model,

@@ -5,18 +5,22 @@
 //! **drivers** (prescribed) and its **dependent** joints (declared passive): the drivers' laws
 //! and the closures fix the dependent joints' motion.
 //!
-//! * **Positions.** Newton on φ = 0 in the dependent coordinates, from the previous step's
-//!   solution (its Taylor step to the new instant), to |φ| ≤ 1e-12 (m or rad); at t = 0 from
-//!   the start pose (the URDF's zero pose and the passive joints' `q0`), which chooses the
-//!   assembly branch (elbow up or down): the branch Newton reaches from there.
+//! * **Positions.** Newton on φ = 0 in the dependent coordinates, to |φ| ≤ 1e-12 (m or rad).
+//!   Along a run it starts from the quintic through the last two instants' positions,
+//!   velocities and accelerations (within O(dt⁶) of the solution: 1e-15 on the examples) and
+//!   takes steps with the last instant's factored Jacobian; a guess already within the
+//!   tolerance gets one step, whose residual is measured at the next instant on the poses the
+//!   run reached. At t = 0 it starts from the start pose (the URDF's zero pose and the passive
+//!   joints' `q0`), which chooses the assembly branch (elbow up or down): the branch Newton
+//!   reaches from there.
 //! * **Velocities and accelerations** exactly: G_d q̇_d = −G_p q̇_p and G_d q̈_d = −γ, with G the
 //!   velocity rows and γ the rest of their time derivative (`kinematics`), by a
 //!   least-squares solve that is exact where the rows are consistent.
 //! * **Loads** (`loads.rs`): with the motion known, the tree's Newton–Euler pass gives each
 //!   dependent joint's axial load Q_d without the closures; the closures' wrenches λ must
-//!   make it what acts on those joints (their damping), `G_dᵀ λ = Q_d − τ_d`, and a second
-//!   pass with λ on both links of each closure gives every joint's wrench. The drivers'
-//!   actuations follow from that pass.
+//!   make it what acts on those joints (their damping), `G_dᵀ λ = Q_d − τ_d`, and λ on both
+//!   links of each closure, added to the tree's wrenches, gives every joint's. The drivers'
+//!   actuations follow from it.
 //!
 //! **Mobility** ([`Mobility`]) is read from the ranks of G and G_d at the assembled start pose.
 //! Where G has fewer independent rows than constraints (a planar four-bar of four revolutes in
@@ -36,7 +40,7 @@ use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use kinematics::Row;
 use nalgebra::{DMatrix, DVector, Isometry3};
-use solve::Factor;
+use solve::{Factor, Work};
 
 /// The position tolerance of the loop equations (m for forces' rows, rad for moments').
 pub const POSITION_TOLERANCE: f64 = 1e-12;
@@ -101,6 +105,9 @@ pub(crate) struct Loops {
     pub(crate) drivers: Vec<usize>,
     pub(crate) dependent: Vec<usize>,
     pub(crate) is_dependent: Vec<bool>,
+    /// The joints whose state at each instant the loops give (`q`, `qd`, `qdd`, `q_next`):
+    /// the dependent joints, and the drivers of loops that do not move freely.
+    pub(crate) from_loops: Vec<bool>,
     /// The dependent joints' applied efforts (a passive joint's is zero).
     efforts: Vec<Option<TimeFunction>>,
     pub(crate) mobility: Mobility,
@@ -116,20 +123,32 @@ pub(crate) struct Loops {
     /// With `free`: the passive loop joints held at their q0 at t = 0 (the free coordinates).
     pub(crate) held: Vec<usize>,
     lambda: DVector<f64>,
+    /// The driven loops' load solve: its right-hand side and λ.
+    load_rhs: Vec<f64>,
+    load_lambda: Vec<f64>,
     /// The dependent joints' state at the current instant (indexed by joint).
     pub(crate) q: Vec<f64>,
     pub(crate) qd: Vec<f64>,
     pub(crate) qdd: Vec<f64>,
     /// The dependent joints' positions at the next instant.
     pub(crate) q_next: Vec<f64>,
-    /// The dependent joints' accelerations at the previous instant (the predictor's jerk).
+    /// The dependent joints' positions, velocities and accelerations at the previous instant
+    /// (the predictor's).
+    pub(crate) q_prev: Vec<f64>,
+    pub(crate) qd_prev: Vec<f64>,
     pub(crate) qdd_prev: Vec<f64>,
     /// The largest |φ| after the last position solve (for the next instant).
     pub(crate) residual: f64,
     /// The largest |φ| at the current instant.
     pub(crate) residual_now: f64,
-    /// G_d at the current instant, as its thin QR factors (Q: m × n_d, R: n_d × n_d).
-    factor: Option<Factor>,
+    /// G_d at the current instant, as its thin QR factors (once `factored`).
+    factor: Factor,
+    factored: bool,
+    /// The buffers of the per-instant solve.
+    work_solve: Option<Box<Work>>,
+    /// The joints whose children the dependent joints move on the way to a closure's links (in
+    /// the model's order): what a Newton iteration places again.
+    newton_joints: Vec<usize>,
     /// Work space: link poses of the Newton iterations, link motions of the rates, and the
     /// joints' positions, velocities and accelerations of the step's solve.
     poses: Vec<Isometry3<f64>>,
@@ -255,6 +274,7 @@ impl Loops {
             on_path,
             drivers,
             dependent,
+            from_loops: is_dependent.clone(),
             is_dependent,
             efforts,
             mobility: Mobility::default(),
@@ -263,14 +283,21 @@ impl Loops {
             free_joints: Vec::new(),
             held: Vec::new(),
             lambda: DVector::zeros(0),
+            load_rhs: Vec::new(),
+            load_lambda: Vec::new(),
             q: vec![0.0; nj],
             qd: vec![0.0; nj],
             qdd: vec![0.0; nj],
             q_next: vec![0.0; nj],
+            q_prev: vec![0.0; nj],
+            qd_prev: vec![0.0; nj],
             qdd_prev: vec![0.0; nj],
             residual: 0.0,
             residual_now: 0.0,
-            factor: None,
+            factor: Factor::default(),
+            factored: false,
+            work_solve: Some(Box::default()),
+            newton_joints: Vec::new(),
             poses: Vec::new(),
             phi: DVector::zeros(0),
             saved: Vec::new(),
@@ -279,6 +306,18 @@ impl Loops {
             motions: Vec::new(),
             work: Default::default(),
         };
+        loops.newton_joints = (0..nj)
+            .filter(|&j| {
+                let child = model.joints[j].child;
+                let moved = loops.dependent.iter().any(|&d| loops.on_path[child][d]);
+                // Joint j is on the way to a closure's link: that link's path has it.
+                let reaches = loops
+                    .closures
+                    .iter()
+                    .any(|c| loops.on_path[c.parent][j] || loops.on_path[c.child][j]);
+                moved && reaches
+            })
+            .collect();
         let guess = q.to_vec();
         let (res, iters) = loops.solve_positions(model, q, false);
         if res.is_nan() || res > POSITION_TOLERANCE {
@@ -322,6 +361,11 @@ impl Loops {
             loops.assemble_free(model, q, &guess)?;
         }
         loops.check_mimics(model, q, 0.0)?;
+        if !loops.free {
+            for &j in &loops.drivers {
+                loops.from_loops[j] = true;
+            }
+        }
         for &j in &loops.dependent {
             loops.q[j] = q[j];
         }

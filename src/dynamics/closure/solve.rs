@@ -8,40 +8,134 @@ use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 
-/// G_d = Q R (thin QR): least squares in the dependent rates, and the minimum-norm closure
-/// wrenches, from one factorisation. Where G_d has full column rank (the loops fix every
-/// passive joint), both are exact for consistent rows.
+/// G_d = Q R (thin QR, Householder reflections): least squares in the dependent rates, and
+/// the minimum-norm closure wrenches, from one factorisation. Where G_d has full column rank
+/// (the loops fix every passive joint), both are exact for consistent rows. Its buffers are
+/// kept from instant to instant: a step allocates nothing.
+#[derive(Default)]
 pub(super) struct Factor {
-    q: DMatrix<f64>,
-    r: DMatrix<f64>,
+    m: usize,
+    n: usize,
+    /// Column k: the reflection H_k = I − β_k v_k v_kᵀ's v_k (m entries, zero above row k).
+    v: Vec<f64>,
+    beta: Vec<f64>,
+    /// The factored matrix (m × n, column-major): R on and above its diagonal.
+    r: Vec<f64>,
 }
 
 impl Factor {
-    fn new(gd: DMatrix<f64>) -> Factor {
-        let qr = gd.qr();
-        Factor {
-            q: qr.q(),
-            r: qr.r(),
+    /// Factors the m × n column-major `g` (m ≥ n).
+    pub(super) fn factor(&mut self, g: &[f64], m: usize, n: usize) {
+        debug_assert!(m >= n && g.len() == m * n);
+        self.m = m;
+        self.n = n;
+        self.r.clear();
+        self.r.extend_from_slice(g);
+        self.v.clear();
+        self.v.resize(m * n, 0.0);
+        self.beta.clear();
+        for k in 0..n {
+            let col = &self.r[k * m..(k + 1) * m];
+            let norm = col[k..].iter().map(|x| x * x).sum::<f64>().sqrt();
+            let alpha = if col[k] > 0.0 { -norm } else { norm };
+            let v = &mut self.v[k * m..(k + 1) * m];
+            v[k..].copy_from_slice(&col[k..]);
+            v[k] -= alpha;
+            let vv: f64 = v[k..].iter().map(|x| x * x).sum();
+            let beta = if vv > 0.0 { 2.0 / vv } else { 0.0 };
+            self.beta.push(beta);
+            for j in k..n {
+                let c = &mut self.r[j * m..(j + 1) * m];
+                let s = beta * v[k..].iter().zip(&c[k..]).map(|(a, b)| a * b).sum::<f64>();
+                for (ci, vi) in c[k..].iter_mut().zip(&v[k..]) {
+                    *ci -= s * vi;
+                }
+            }
+        }
+    }
+
+    fn rkk(&self, k: usize) -> f64 {
+        self.r[k * self.m + k]
+    }
+
+    /// The reflections applied to `b` (m entries): Qᵀ b with `transpose`, Q b without.
+    fn reflect(&self, b: &mut [f64], transpose: bool) {
+        let m = self.m;
+        for i in 0..self.n {
+            let k = if transpose { i } else { self.n - 1 - i };
+            let v = &self.v[k * m + k..(k + 1) * m];
+            let s = self.beta[k] * v.iter().zip(&b[k..]).map(|(a, c)| a * c).sum::<f64>();
+            for (bi, vi) in b[k..].iter_mut().zip(v) {
+                *bi -= s * vi;
+            }
         }
     }
 
     /// The ratio of R's smallest to its largest diagonal entry (0 where G_d loses rank).
-    fn conditioning(&self) -> f64 {
-        let d = self.r.diagonal().map(f64::abs);
-        if d.is_empty() {
+    pub(super) fn conditioning(&self) -> f64 {
+        if self.n == 0 {
             return 1.0;
         }
-        d.min() / d.max().max(1e-300)
+        let d = (0..self.n).map(|k| self.rkk(k).abs());
+        let (lo, hi) = d.fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+        lo / hi.max(1e-300)
     }
 
-    /// The x minimising |G_d x − rhs|.
-    fn least_squares(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
-        self.r.solve_upper_triangular(&self.q.tr_mul(rhs))
+    /// The x (n entries, into `x`) minimising |G_d x − rhs|, and, with `residual`, that least
+    /// residual's length |G_d x − rhs| (0 without; `work`: space for m entries); `None` where
+    /// R is singular.
+    pub(super) fn least_squares(
+        &self,
+        rhs: &[f64],
+        x: &mut Vec<f64>,
+        work: &mut Vec<f64>,
+        residual: bool,
+    ) -> Option<f64> {
+        let (m, n) = (self.m, self.n);
+        work.clear();
+        work.extend_from_slice(rhs);
+        self.reflect(work, true);
+        x.clear();
+        x.extend_from_slice(&work[..n]);
+        for k in (0..n).rev() {
+            let mut s = x[k];
+            for (j, xj) in x.iter().enumerate().skip(k + 1) {
+                s -= self.r[j * m + k] * xj;
+            }
+            let d = self.rkk(k);
+            if d == 0.0 {
+                return None;
+            }
+            x[k] = s / d;
+        }
+        if !residual {
+            return Some(0.0);
+        }
+        // The residual G_d x − rhs = −Q [0; (Qᵀ rhs)_{n..m}]: its length is that of the last
+        // m − n entries of Qᵀ rhs.
+        Some(work[n..].iter().map(|r| r * r).sum::<f64>().sqrt())
     }
 
-    /// The minimum-norm λ with G_dᵀ λ = b: λ = Q R⁻ᵀ b.
-    pub(super) fn min_norm(&self, b: &DVector<f64>) -> Option<DVector<f64>> {
-        self.r.tr_solve_upper_triangular(b).map(|y| &self.q * y)
+    /// The minimum-norm λ (m entries, into `out`) with G_dᵀ λ = b: λ = Q R⁻ᵀ b.
+    pub(super) fn min_norm(&self, b: &[f64], out: &mut Vec<f64>) -> bool {
+        let (m, n) = (self.m, self.n);
+        out.clear();
+        out.resize(m, 0.0);
+        for k in 0..n {
+            let mut s = b[k];
+            for (i, oi) in out.iter().enumerate().take(k) {
+                s -= self.r[k * m + i] * oi;
+            }
+            let d = self.rkk(k);
+            if d == 0.0 {
+                return false;
+            }
+            out[k] = s / d;
+        }
+        self.reflect(out, false);
+        true
     }
 }
 
@@ -65,6 +159,39 @@ pub(super) fn poses_into(model: &Model, q: &[f64], out: &mut Vec<Isometry3<f64>>
     }
 }
 
+/// Link poses at `q` into `out` again after only the joints in `moved` (in the model's order)
+/// changed position: the children of those joints, and nothing else, are placed again.
+fn poses_update(model: &Model, q: &[f64], moved: &[usize], out: &mut [Isometry3<f64>]) {
+    for &j in moved {
+        let joint = &model.joints[j];
+        out[joint.child] = out[joint.parent] * joint.child_in_parent(q[j]);
+    }
+}
+
+/// A relative unit twist (angular, linear) of a closure per unit rate of a joint.
+type Twist = (Vector3<f64>, Vector3<f64>);
+
+/// The buffers of the per-instant solve, kept between instants (a step allocates nothing).
+#[derive(Default)]
+pub(super) struct Work {
+    /// G's entries (m × columns, column-major).
+    g: Vec<f64>,
+    /// Each closure's relative unit twist per loop joint (closure-major), from the rates'
+    /// Jacobian, for γ.
+    twists: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Each row's world direction at the instant's poses, and each closure's frames there.
+    pub(super) dirs: Vec<Vector3<f64>>,
+    pub(super) frames: Vec<Frames>,
+    rhs: Vec<f64>,
+    x: Vec<f64>,
+    lsq: Vec<f64>,
+    step: Vec<f64>,
+    /// The Newton iterations' own Jacobian, directions and factor, once they refactor.
+    newton_g: Vec<f64>,
+    newton_dirs: Vec<Vector3<f64>>,
+    newton: Factor,
+}
+
 impl Loops {
     /// Every row's residual φ at `poses`.
     pub(super) fn residuals(&self, poses: &[Isometry3<f64>], out: &mut DVector<f64>) {
@@ -76,6 +203,55 @@ impl Loops {
         }
     }
 
+    /// The velocity rows' columns for `joints` at `poses` into `g` (m × joints.len(),
+    /// column-major), each row's world direction into `dirs`, and, with `cache`, each
+    /// closure's relative unit twist per joint and its frames.
+    fn jacobian_into(
+        &self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        joints: &[usize],
+        g: &mut Vec<f64>,
+        dirs: &mut Vec<Vector3<f64>>,
+        mut cache: Option<(&mut Vec<Twist>, &mut Vec<Frames>)>,
+    ) {
+        let m = self.m;
+        g.clear();
+        g.resize(m * joints.len(), 0.0);
+        dirs.clear();
+        if let Some((t, f)) = cache.as_mut() {
+            t.clear();
+            f.clear();
+        }
+        let mut k = 0;
+        for (c, rows) in self.closures.iter().zip(&self.rows) {
+            let f = Frames::at(c, poses);
+            let p = f.p();
+            // The rows' directions: fixed in the parent-side frame, turned by one matrix.
+            let ra = f.a.rotation.to_rotation_matrix();
+            dirs.extend(rows.iter().map(|&row| match row {
+                Row::Force(d) | Row::Moment(d) => ra * d,
+                Row::UniversalMoment => f.direction(c, row),
+            }));
+            for (col, &j) in joints.iter().enumerate() {
+                let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
+                if let Some((t, _)) = cache.as_mut() {
+                    t.push((w, v));
+                }
+                for (i, &row) in rows.iter().enumerate() {
+                    g[col * m + k + i] = match row {
+                        Row::Force(_) => dirs[k + i].dot(&v),
+                        _ => dirs[k + i].dot(&w),
+                    };
+                }
+            }
+            k += rows.len();
+            if let Some((_, frames)) = cache.as_mut() {
+                frames.push(f);
+            }
+        }
+    }
+
     /// The velocity rows' columns for `joints` at `poses` (m × joints.len()).
     pub(super) fn jacobian(
         &self,
@@ -83,34 +259,16 @@ impl Loops {
         poses: &[Isometry3<f64>],
         joints: &[usize],
     ) -> DMatrix<f64> {
-        let mut g = DMatrix::zeros(self.m, joints.len());
-        let mut k = 0;
-        for (c, rows) in self.closures.iter().zip(&self.rows) {
-            let f = Frames::at(c, poses);
-            let p = f.p();
-            // A closure has at most six rows: their world directions, once per closure.
-            let mut dirs = [Vector3::zeros(); 6];
-            for (d, &row) in dirs.iter_mut().zip(rows) {
-                *d = f.direction(c, row);
-            }
-            for (col, &j) in joints.iter().enumerate() {
-                let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
-                for (i, &row) in rows.iter().enumerate() {
-                    g[(k + i, col)] = match row {
-                        Row::Force(_) => dirs[i].dot(&v),
-                        _ => dirs[i].dot(&w),
-                    };
-                }
-            }
-            k += rows.len();
-        }
-        g
+        let (mut g, mut dirs) = (Vec::new(), Vec::new());
+        self.jacobian_into(model, poses, joints, &mut g, &mut dirs, None);
+        DMatrix::from_vec(self.m, joints.len(), g)
     }
 
     /// Newton on φ = 0 in the dependent coordinates of `q`; the largest |φ| reached and the
     /// iterations taken. With `quasi`, the iterations start with the last instant's factored
     /// G_d (an O(dt) older Jacobian: linear convergence at a rate of about dt times the loop's
-    /// angular speed) and refactor only where a step gains less than tenfold.
+    /// angular speed) and refactor only where a step gains less than tenfold. Between the
+    /// iterations only the links the dependent joints move are placed again.
     pub(super) fn solve_positions(
         &mut self,
         model: &Model,
@@ -122,18 +280,24 @@ impl Loops {
         // the previous iterate is kept if a step made things worse.
         const POLISHED: f64 = 1e-15;
         let mut phi = std::mem::take(&mut self.phi);
-        phi.resize_vertically_mut(self.m, 0.0);
+        if phi.len() != self.m {
+            phi = DVector::zeros(self.m);
+        }
         // The last iterate's residual, and its passive coordinates (in `saved`).
         let mut prev: Option<f64> = None;
         let mut saved = std::mem::take(&mut self.saved);
         let mut poses = std::mem::take(&mut self.poses);
-        let mut fresh = !quasi || self.factor.is_none();
-        // A factor of this solve's own, once it refactors (the instant's factor in
+        let mut work = self.work_solve.take().unwrap_or_default();
+        let mut fresh = !quasi || !self.factored;
+        // Whether this solve refactored (its factor in `work.newton`; the instant's factor in
         // `self.factor` stays for the loads).
-        let mut own: Option<Factor> = None;
+        let mut own = false;
         let mut outcome = (f64::INFINITY, MAX_NEWTON);
+        poses_into(model, q, &mut poses);
         for it in 0..=MAX_NEWTON {
-            poses_into(model, q, &mut poses);
+            if it > 0 {
+                poses_update(model, q, &self.newton_joints, &mut poses);
+            }
             self.residuals(&poses, &mut phi);
             let res = phi.amax();
             if !res.is_finite() {
@@ -146,6 +310,7 @@ impl Loops {
                         for (&j, &x) in self.dependent.iter().zip(&saved) {
                             q[j] = x;
                         }
+                        poses_update(model, q, &self.newton_joints, &mut poses);
                         (p, it)
                     } else {
                         (res, it)
@@ -163,26 +328,32 @@ impl Loops {
             }
             // Assembling (loops that move freely included: more passive joints than independent
             // constraints): the minimum-norm Newton step, from the SVD.
-            let step = if !quasi {
+            let ok = if !quasi {
                 let g = self.jacobian(model, &poses, &self.dependent);
-                min_norm_solve(g, &phi)
+                match min_norm_solve(g, &phi) {
+                    Some(x) => {
+                        work.step.clear();
+                        work.step.extend(x.iter());
+                        true
+                    }
+                    None => false,
+                }
             } else {
                 if fresh {
-                    let g = self.jacobian(model, &poses, &self.dependent);
-                    own = Some(Factor::new(g));
+                    // Its own buffers: `g`, `dirs` and `frames` hold the instant's, for the
+                    // loads.
+                    let (g, dirs) = (&mut work.newton_g, &mut work.newton_dirs);
+                    self.jacobian_into(model, &poses, &self.dependent, g, dirs, None);
+                    work.newton
+                        .factor(&work.newton_g, self.m, self.dependent.len());
+                    own = true;
                 }
-                let factor = if fresh {
-                    own.as_ref()
-                } else {
-                    self.factor.as_ref()
-                };
-                factor.and_then(|f| f.least_squares(&phi))
+                let factor = if own { &work.newton } else { &self.factor };
+                factor
+                    .least_squares(phi.as_slice(), &mut work.step, &mut work.lsq, false)
+                    .is_some()
             };
-            let Some(step) = step else {
-                outcome = (res, it);
-                break;
-            };
-            if step.iter().any(|x| !x.is_finite()) {
+            if !ok || work.step.iter().any(|x| !x.is_finite()) {
                 outcome = (res, it);
                 break;
             }
@@ -190,7 +361,15 @@ impl Loops {
             saved.clear();
             saved.extend(self.dependent.iter().map(|&j| q[j]));
             for (i, &j) in self.dependent.iter().enumerate() {
-                q[j] -= step[i];
+                q[j] -= work.step[i];
+            }
+            // Along a run, a guess already within the tolerance gets one step, which leaves
+            // a residual of order |φ| dt ω, and no second evaluation: the residual reached is
+            // measured on the poses the run steps to, at the next instant (`rates`).
+            let tiny = work.step.iter().all(|x| x.abs() <= 1e-10);
+            if quasi && it == 0 && res <= POSITION_TOLERANCE && tiny {
+                outcome = (res, 1);
+                break;
             }
             // Assembling (no previous instant to start near): a step that does not lower the
             // residual is halved until it does, so that a start pose near a singular one (a
@@ -199,7 +378,7 @@ impl Loops {
             if !quasi {
                 let mut scale = 1.0;
                 for _ in 0..40 {
-                    poses_into(model, q, &mut poses);
+                    poses_update(model, q, &self.newton_joints, &mut poses);
                     self.residuals(&poses, &mut phi);
                     let trial = phi.amax();
                     if trial.is_finite() && trial < res {
@@ -207,7 +386,7 @@ impl Loops {
                     }
                     scale *= 0.5;
                     for ((i, &j), &x) in self.dependent.iter().enumerate().zip(&saved) {
-                        q[j] = x - scale * step[i];
+                        q[j] = x - scale * work.step[i];
                     }
                 }
             }
@@ -215,6 +394,7 @@ impl Loops {
         self.poses = poses;
         self.phi = phi;
         self.saved = saved;
+        self.work_solve = Some(work);
         outcome
     }
 
@@ -242,7 +422,17 @@ impl Loops {
                     v_rel += v * qd[j];
                 }
             }
-            kinematics::psi_dot(c, rows, &f, poses, &motions, (w_rel, v_rel), &mut gamma);
+            let dirs: Vec<Vector3<f64>> = rows.iter().map(|&r| f.direction(c, r)).collect();
+            kinematics::psi_dot(
+                c,
+                rows,
+                &f,
+                &dirs,
+                poses,
+                &motions,
+                (w_rel, v_rel),
+                &mut gamma,
+            );
         }
         self.motions = motions;
         let out = DVector::from_column_slice(&gamma);
@@ -261,9 +451,58 @@ impl Loops {
         t: f64,
     ) -> Result<()> {
         let nd = self.dependent.len();
-        let g = self.jacobian(model, poses, &self.loop_joints);
-        let factor = Factor::new(g.columns(0, nd).into_owned());
-        let cond = factor.conditioning();
+        let m = self.m;
+        let mut w = self.work_solve.take().unwrap_or_default();
+        let (mut twists, mut frames) =
+            (std::mem::take(&mut w.twists), std::mem::take(&mut w.frames));
+        let cache = Some((&mut twists, &mut frames));
+        self.jacobian_into(
+            model,
+            poses,
+            &self.loop_joints,
+            &mut w.g,
+            &mut w.dirs,
+            cache,
+        );
+        (w.twists, w.frames) = (twists, frames);
+        // The loops' residual on the poses the run is at (the position solve's outcome).
+        let mut k = 0;
+        w.lsq.clear();
+        w.lsq.resize(m, 0.0);
+        for ((c, rows), f) in self.closures.iter().zip(&self.rows).zip(&w.frames) {
+            f.residuals(c, rows, &mut w.lsq[k..k + rows.len()]);
+            k += rows.len();
+        }
+        let res = w.lsq.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        if res.is_nan() || res > POSITION_TOLERANCE {
+            self.work_solve = Some(w);
+            return Err(Error::scenario(
+                "closures",
+                format!(
+                    "the loop equations do not converge at t = {t} s (a residual of {res:.3e} on the poses reached): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, or a step too long for the motion)",
+                    names(model, &self.dependent),
+                ),
+            ));
+        }
+        self.residual_now = res;
+        self.factor.factor(&w.g[..m * nd], m, nd);
+        self.factored = true;
+        let result = self.rates_from_factor(model, poses, qd, qdd, t, &mut w);
+        self.work_solve = Some(w);
+        result
+    }
+
+    fn rates_from_factor(
+        &mut self,
+        model: &Model,
+        poses: &[Isometry3<f64>],
+        qd: &mut [f64],
+        qdd: &mut [f64],
+        t: f64,
+        w: &mut Work,
+    ) -> Result<()> {
+        let (m, nd) = (self.m, self.dependent.len());
+        let cond = self.factor.conditioning();
         if cond.is_nan() || cond <= 1e-8 {
             return Err(Error::scenario(
                 "closures",
@@ -273,15 +512,23 @@ impl Loops {
                 ),
             ));
         }
-        let vp = DVector::from_iterator(self.drivers.len(), self.drivers.iter().map(|&j| qd[j]));
-        let rhs = -(g.columns(nd, self.drivers.len()) * vp);
-        let vd = factor
-            .least_squares(&rhs)
+        // −G_p q̇_p, the drivers' part of the rows.
+        w.rhs.clear();
+        w.rhs.resize(m, 0.0);
+        for (col, &j) in self.drivers.iter().enumerate() {
+            let g = &w.g[(nd + col) * m..(nd + col + 1) * m];
+            for (r, gi) in w.rhs.iter_mut().zip(g) {
+                *r -= gi * qd[j];
+            }
+        }
+        let left = self
+            .factor
+            .least_squares(&w.rhs, &mut w.x, &mut w.lsq, true)
             .ok_or_else(|| Error::scenario("closures", "the loop's rate solve failed"))?;
         // The rows must be consistent: drivers the loops do not allow leave a residual the
         // passive joints cannot take (the ranks at the start pose may hide it).
-        let left = (&factor.q * (&factor.r * &vd) - &rhs).amax();
-        if left > 1e-9 * rhs.amax().max(1e-300) && left > 1e-12 {
+        let scale = w.rhs.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+        if left > 1e-9 * scale.max(1e-300) && left > 1e-12 {
             return Err(Error::scenario(
                 "closures",
                 format!(
@@ -292,22 +539,55 @@ impl Loops {
             ));
         }
         for (i, &j) in self.dependent.iter().enumerate() {
-            qd[j] = vd[i];
+            qd[j] = w.x[i];
             qdd[j] = 0.0;
         }
-        // γ: the rows' time derivative with the dependent accelerations at zero.
-        let rhs = -self.gamma(model, poses, qd, qdd);
-        let ad = factor
-            .least_squares(&rhs)
+        // γ: the rows' time derivative with the dependent accelerations at zero, the relative
+        // twists from the Jacobian's (every joint off the loops moves both links alike).
+        let mut motions = std::mem::take(&mut self.motions);
+        crate::dynamics::wrench::link_motions_at_origins(model, poses, qd, qdd, &mut motions);
+        let mut gamma = std::mem::take(&mut self.gamma);
+        gamma.clear();
+        let nl = self.loop_joints.len();
+        let mut k = 0;
+        for (ci, (c, rows)) in self.closures.iter().zip(&self.rows).enumerate() {
+            let f = &w.frames[ci];
+            let (mut w_rel, mut v_rel) = (Vector3::zeros(), Vector3::zeros());
+            for (col, &j) in self.loop_joints.iter().enumerate() {
+                let (tw, tv) = w.twists[ci * nl + col];
+                w_rel += tw * qd[j];
+                v_rel += tv * qd[j];
+            }
+            let dirs = &w.dirs[k..k + rows.len()];
+            kinematics::psi_dot(
+                c,
+                rows,
+                f,
+                dirs,
+                poses,
+                &motions,
+                (w_rel, v_rel),
+                &mut gamma,
+            );
+            k += rows.len();
+        }
+        self.motions = motions;
+        for g in gamma.iter_mut() {
+            *g = -*g;
+        }
+        let solved = self
+            .factor
+            .least_squares(&gamma, &mut w.x, &mut w.lsq, false);
+        self.gamma = gamma;
+        solved
             .ok_or_else(|| Error::scenario("closures", "the loop's acceleration solve failed"))?;
         for (i, &j) in self.dependent.iter().enumerate() {
-            qdd[j] = ad[i];
+            qdd[j] = w.x[i];
         }
         for &j in &self.dependent {
             self.qd[j] = qd[j];
             self.qdd[j] = qdd[j];
         }
-        self.factor = Some(factor);
         Ok(())
     }
 
@@ -322,7 +602,11 @@ impl Loops {
                 format!(
                     "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, drivers the loops do not allow away from the start pose, where a singular pose can hide it, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
                     names(model, &self.dependent),
-                    self.factor.as_ref().map_or(f64::NAN, Factor::conditioning)
+                    if self.factored {
+                        self.factor.conditioning()
+                    } else {
+                        f64::NAN
+                    }
                 ),
             ));
         }

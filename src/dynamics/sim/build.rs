@@ -242,6 +242,7 @@ impl Simulation {
             laws: Vec::new(),
             motions: Vec::new(),
             applied: Vec::new(),
+            closure_loads: Vec::new(),
             result: StepResult::default(),
             extract: true,
             kinematic_only: false,

@@ -43,30 +43,43 @@ impl Simulation {
                     continue;
                 }
                 match (d, self.dof[j]) {
-                    (Drive::Prescribed(law), _) => (_, qd[j], qdd[j]) = law.eval3(t)?,
+                    (Drive::Prescribed(law), _) => {
+                        let (x, v, a) = law.eval3(t)?;
+                        (qd[j], qdd[j]) = (v, a);
+                        // A driver's law at t_n, kept for the step (`advance`).
+                        if loops.from_loops[j] {
+                            (loops.q[j], loops.qd[j], loops.qdd[j]) = (x, v, a);
+                        }
+                    }
                     (Drive::Effort { .. }, Some(k)) => qd[j] = v[k],
                     _ => {}
                 }
             }
         }
         loops.rates(&self.model, &self.curr.poses, &mut qd, &mut qdd, t)?;
-        // The positions at t_{n+1}: the drivers on their laws, the passive joints from their
-        // Taylor step (the jerk from the last two accelerations: a guess within O(dt⁴) of the
-        // solution, which Newton then takes to rounding in a few iterations); past the run's
-        // end (nothing reported) the Taylor step alone.
+        // The positions at t_{n+1}: the drivers on their laws, the passive joints from the
+        // quintic through this instant's and the last one's positions, velocities and
+        // accelerations (exact to O(dt⁶): Newton then takes it to rounding in one or two
+        // iterations); at the first instant, from its Taylor step. Past the run's end (nothing
+        // reported) the guess alone.
         for &j in &loops.dependent {
-            let jerk = if self.n > 0 {
-                (qdd[j] - loops.qdd_prev[j]) / dt
+            let (q1, v1, a1) = (q[j], qd[j], qdd[j]);
+            q[j] = if self.n > 0 {
+                let (q0, v0, a0) = (loops.q_prev[j], loops.qd_prev[j], loops.qdd_prev[j]);
+                32.0 * q1 - 31.0 * q0 - dt * (16.0 * v1 + 14.0 * v0)
+                    + dt * dt * (4.0 * a1 - 2.0 * a0)
             } else {
-                0.0
+                q1 + dt * v1 + 0.5 * dt * dt * a1
             };
-            q[j] += dt * qd[j] + 0.5 * dt * dt * qdd[j] + dt * dt * dt / 6.0 * jerk;
-            loops.qdd_prev[j] = qdd[j];
+            loops.q_prev[j] = q1;
+            loops.qd_prev[j] = v1;
+            loops.qdd_prev[j] = a1;
         }
         if self.n < self.last {
             for &j in &loops.drivers {
                 if let Drive::Prescribed(law) = &self.scenario.drives[j] {
                     q[j] = law.value(t_next)?;
+                    loops.q_next[j] = q[j];
                 }
             }
             loops.advance_positions(&self.model, &mut q, t_next)?;
@@ -74,6 +87,10 @@ impl Simulation {
         } else {
             for &j in &loops.dependent {
                 loops.q_next[j] = q[j];
+            }
+            // Past the run's end the drivers' laws are not asked (see `advance`).
+            for &j in &loops.drivers {
+                loops.q_next[j] = loops.q[j] + dt * loops.qd[j] + 0.5 * dt * dt * loops.qdd[j];
             }
         }
         loops.work = (q, qd, qdd);

@@ -201,6 +201,8 @@ pub struct Simulation {
     laws: Vec<Option<[f64; 3]>>,
     motions: Vec<LinkMotion>,
     applied: Vec<AppliedLoad>,
+    /// The closures' loads on their links at the current instant (work space).
+    closure_loads: Vec<AppliedLoad>,
     result: StepResult,
     extract: bool,
     /// Every movable joint is prescribed: step the multibody's kinematics directly.

@@ -63,8 +63,9 @@ impl Simulation {
                     (Drive::Prescribed(law), Some(k)) => {
                         // The law's own derivatives at t_n, and the velocity that lands rapier's
                         // integrator exactly on the law at t_{n+1} (a loop's passive joint: the
-                        // loop solve's, `solve_loops`).
-                        let dependent = self.loops.as_ref().filter(|l| l.is_dependent[j]);
+                        // loop solve's, and a driven loop's drivers' laws as it evaluated them,
+                        // `solve_loops`).
+                        let dependent = self.loops.as_ref().filter(|l| l.from_loops[j]);
                         let (q, qd, qdd) = match dependent {
                             Some(l) => (l.q[j], l.qd[j], l.qdd[j]),
                             None => law.eval3(t)?,
@@ -319,17 +320,15 @@ impl Simulation {
                 &self.applied,
                 &mut self.result.wrenches,
             );
-            // The closures' wrenches, and the tree's pass again under them.
-            // (Appended to the applied loads for the pass, then taken off again.)
-            if let Some(loops) = &self.loops {
-                let applied = self.applied.len();
-                let loads = &mut self.applied;
+            // The closures' wrenches, and what their loads add to every joint's.
+            if let Some(loops) = self.loops.as_mut() {
+                let loads = &mut self.closure_loads;
+                loads.clear();
                 if loops.free {
                     loops.free_loads(&self.curr.poses, loads, &mut self.result.closures);
                 } else {
                     loops.solve_loads(
                         &self.model,
-                        &self.curr.poses,
                         &self.result.wrenches,
                         &self.qd,
                         t,
@@ -337,15 +336,12 @@ impl Simulation {
                         &mut self.result.closures,
                     )?;
                 }
-                wrench::reactions(
+                wrench::superpose(
                     &self.model,
                     &self.curr.poses,
-                    &self.motions,
-                    &self.scenario.gravity,
-                    &self.applied,
+                    loads,
                     &mut self.result.wrenches,
                 );
-                self.applied.truncate(applied);
             }
             // The stop's part of the axial component is its own, not the motor's.
             for (w, s) in self.result.wrenches.iter_mut().zip(&self.stop_force) {

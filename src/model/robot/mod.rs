@@ -14,7 +14,7 @@ mod parts;
 
 use crate::error::{Error, Result};
 pub use crate::model::warnings::{Warning, WarningKind};
-use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// The kind of a joint, as URDF names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -186,20 +186,18 @@ impl Joint {
     pub fn child_in_parent(&self, q: f64) -> Isometry3<f64> {
         match self.kind {
             JointKind::Fixed => self.origin,
-            JointKind::Revolute | JointKind::Continuous => {
-                self.origin
-                    * Isometry3::from_parts(
-                        Translation3::identity(),
-                        UnitQuaternion::from_scaled_axis(self.axis * q),
-                    )
-            }
-            JointKind::Prismatic => {
-                self.origin
-                    * Isometry3::from_parts(
-                        Translation3::from(self.axis * q),
-                        UnitQuaternion::identity(),
-                    )
-            }
+            // The axis is a unit vector (the loader normalises it).
+            JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
+                self.origin.translation,
+                self.origin.rotation
+                    * UnitQuaternion::from_axis_angle(&Unit::new_unchecked(self.axis), q),
+            ),
+            JointKind::Prismatic => Isometry3::from_parts(
+                Translation3::from(
+                    self.origin.translation.vector + self.origin.rotation * (self.axis * q),
+                ),
+                self.origin.rotation,
+            ),
         }
     }
 }
