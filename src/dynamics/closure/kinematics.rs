@@ -29,7 +29,7 @@
 use crate::drive::closure::{Closure, ClosureKind};
 use crate::dynamics::wrench::LinkMotion;
 use crate::model::{JointKind, Model};
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
 
 /// Two unit vectors completing `a` (unit) to a right-handed orthonormal basis.
 pub(super) fn perpendiculars(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
@@ -110,6 +110,18 @@ impl Frames {
     pub(super) fn residuals(&self, c: &Closure, rows: &[Row], out: &mut [f64]) {
         let ra = self.a.rotation.to_rotation_matrix();
         let rb = self.b.rotation.to_rotation_matrix();
+        self.residuals_turned(c, rows, &ra, &rb, out);
+    }
+
+    /// [`Frames::residuals`] with the frames' rotations given as matrices.
+    pub(super) fn residuals_turned(
+        &self,
+        c: &Closure,
+        rows: &[Row],
+        ra: &Rotation3<f64>,
+        rb: &Rotation3<f64>,
+        out: &mut [f64],
+    ) {
         let dp = self.b.translation.vector - self.a.translation.vector;
         let turned = match c.kind {
             ClosureKind::Revolute => {

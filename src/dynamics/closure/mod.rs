@@ -28,6 +28,7 @@
 //! λ is the minimum-norm solution (components in N and N·m alike), the components that depend
 //! on that choice are named, and only the rest is physics.
 
+mod factor;
 mod free;
 pub(super) mod kinematics;
 pub(super) mod loads;
@@ -38,9 +39,10 @@ use crate::drive::motion::TimeFunction;
 use crate::drive::scenario::{Drive, Scenario};
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
+use factor::Factor;
 use kinematics::Row;
 use nalgebra::{DMatrix, DVector, Isometry3};
-use solve::{Factor, Work};
+use solve::Work;
 
 /// The position tolerance of the loop equations (m for forces' rows, rad for moments').
 pub const POSITION_TOLERANCE: f64 = 1e-12;
@@ -157,6 +159,9 @@ pub(crate) struct Loops {
     gamma: Vec<f64>,
     /// The passive joints, then the drivers: the columns of G.
     loop_joints: Vec<usize>,
+    /// Per closure, the columns of `loop_joints` that move its two links apart, with the sign
+    /// of their relative motion (+1: the child's side).
+    paths: Vec<Vec<(usize, f64)>>,
     motions: Vec<crate::dynamics::wrench::LinkMotion>,
     pub(crate) work: (Vec<f64>, Vec<f64>, Vec<f64>),
 }
@@ -303,6 +308,7 @@ impl Loops {
             saved: Vec::new(),
             gamma: Vec::new(),
             loop_joints: Vec::new(),
+            paths: Vec::new(),
             motions: Vec::new(),
             work: Default::default(),
         };
@@ -342,6 +348,20 @@ impl Loops {
             .iter()
             .chain(&loops.drivers)
             .copied()
+            .collect();
+        loops.paths = loops
+            .closures
+            .iter()
+            .map(|c| {
+                let on = &loops.on_path;
+                let side = |l: usize, j: usize| f64::from(u8::from(on[l][j]));
+                (loops.loop_joints.iter().enumerate())
+                    .map(|(col, &j)| (col, side(c.child, j) - side(c.parent, j)))
+                    .filter(|&(col, sign)| {
+                        sign != 0.0 && model.joints[loops.loop_joints[col]].kind != JointKind::Fixed
+                    })
+                    .collect()
+            })
             .collect();
         // A second pose, one step on, for the ranks: a start pose may be singular (a stretched
         // linkage), where the ranks drop and hide what the mechanism generically is.
