@@ -287,6 +287,34 @@ def test_free_joints_carry_the_reference_motion():
 
 
 
+def test_a_lost_reference_leaves_nan_after_it(tmp_path):
+    """A light hinge with damping 5 (decay rate 3.7e4 1/s, beyond the explicit RK4's 2.8e3 1/s
+    at its 1 ms substep): the reference diverges and the run goes on. The report says from
+    when, the reference arrays keep the run's shape with NaN from that instant on, finite
+    before it, and the simulation's own arrays are finite throughout."""
+    (tmp_path / "stiff_hinge.urdf").write_text(
+        """<robot name="stiff_hinge"><link name="world"/>
+  <joint name="hinge" type="continuous"><parent link="world"/><child link="arm"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/><dynamics damping="5"/></joint>
+  <link name="arm"><inertial><origin xyz="0 0 -0.05"/><mass value="0.05"/>
+    <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>
+</robot>"""
+    )
+    toml = tmp_path / "stiff.toml"
+    toml.write_text(
+        'robot = "stiff_hinge.urdf"\ndt = 1e-3\nduration = 0.2\n'
+        "gravity = [0.0, 0.0, -9.81]\n[joints.hinge]\npassive = true\nq0 = 1.0\n"
+    )
+    run = ks.simulate(None, ks.Scenario.from_toml(str(toml)))
+    lost = run.report["reference_lost"]
+    k = lost["step"]
+    assert 0 < k < len(run.t)
+    assert run.reference_q.shape == run.q.shape
+    assert np.all(np.isfinite(run.reference_q[:k])) and np.all(np.isnan(run.reference_q[k:]))
+    assert np.all(np.isnan(run.reference_actuation[k:]))
+    assert np.all(np.isfinite(run.q)) and np.all(np.isfinite(run.actuation))
+
+
 def test_a_closed_chain_gives_its_closure_wrench():
     """robots/slider_crank.toml: the piston (0.4 kg) slides along world X on a passive
     prismatic joint (no axial force) and translates only, so along X the wrist pin's force on

@@ -94,6 +94,11 @@ enum Command {
         /// sizing report says which and by how much.
         #[arg(long)]
         check_limits: bool,
+        /// Exit with a failure status if the run's reference failed part-way (the run itself
+        /// goes to its end either way, and the report says from when it has no reference and
+        /// why).
+        #[arg(long)]
+        check_reference: bool,
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,

@@ -23,6 +23,7 @@ pub(super) fn run(cli: Cli) -> Result<(), Error> {
             reaction_joint,
             plot,
             check_limits,
+            check_reference,
             quiet,
             verbose,
         } => {
@@ -222,6 +223,12 @@ pub(super) fn run(cli: Cli) -> Result<(), Error> {
                     kinetostat::output::layout::layout_path(&s.path).display()
                 );
             }
+            if let Some(lost) = &report.reference_lost {
+                eprintln!(
+                    "kinetostat: warning: no reference from t = {} s: {} (the simulation ran to its end; its results stand, without the comparison after that instant)",
+                    lost.time, lost.cause
+                );
+            }
             let exceeded = report.sizing.exceeded();
             for e in &exceeded {
                 eprintln!("kinetostat: rating exceeded: {e}");
@@ -230,6 +237,15 @@ pub(super) fn run(cli: Cli) -> Result<(), Error> {
                 return Err(Error::LimitsExceeded {
                     what: format!("{} joint rating(s) exceeded", exceeded.len()),
                 });
+            }
+            if let Some(lost) = report.reference_lost.as_ref().filter(|_| check_reference) {
+                return Err(Error::scenario(
+                    "--check-reference",
+                    format!(
+                        "the reference failed at t = {} s: {}",
+                        lost.time, lost.cause
+                    ),
+                ));
             }
             Ok(())
         }

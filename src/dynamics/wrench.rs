@@ -55,6 +55,19 @@ pub struct JointWrench {
 }
 
 impl JointWrench {
+    /// Every component NaN: where a wrench is not known (a reference lost part-way).
+    pub fn nan() -> JointWrench {
+        let v = Vector3::repeat(f64::NAN);
+        JointWrench {
+            force: v,
+            torque: v,
+            force_world: v,
+            torque_world: v,
+            actuation: f64::NAN,
+            limit: f64::NAN,
+        }
+    }
+
     /// The constraint part: the wrench with its actuation component removed, in the joint
     /// frame's axes (force, torque).
     pub fn constraint(&self, kind: JointKind, axis: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {

@@ -14,7 +14,8 @@ use crate::dynamics::wrench::JointWrench;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::output::report::{
-    Comparison, JointError, M12_SIGN_NOTE, RunReport, SeedComparison, TimeReport, joint_reports,
+    Comparison, JointError, M12_SIGN_NOTE, ReferenceLost, RunReport, SeedComparison, TimeReport,
+    joint_reports,
 };
 use crate::output::sizing::SizingTracker;
 use crate::reference::Reference;
@@ -272,6 +273,16 @@ pub fn simulate_with(
     let mut sizing = SizingTracker::new(&model);
     sizing.mark_motors(&model, &scenario);
     let use_reference = !options.skip_reference;
+    let mut lost: Option<ReferenceLost> = None;
+    let nan_wrenches = vec![JointWrench::nan(); model.joints.len()];
+    let nan_motion = vec![
+        JointState {
+            position: f64::NAN,
+            velocity: f64::NAN,
+            acceleration: f64::NAN,
+        };
+        model.joints.len()
+    ];
     let mut times = Vec::new();
     let (dt, duration, n) = (scenario.dt, scenario.duration, scenario.num_steps());
     let gravity = scenario.gravity;
@@ -354,8 +365,25 @@ pub fn simulate_with(
             p(r.step, n);
         }
         sizing.record(&model, r);
-        let (refw, lagrange) = if use_reference {
-            reference.at(&model, &gravity, r)?;
+        // A reference that fails stops being asked, and the run goes on without it.
+        if use_reference
+            && lost.is_none()
+            && let Err(e) = reference.at(&model, &gravity, r)
+        {
+            // The reference's own words (a divergence of its integration is not the
+            // simulation's).
+            let cause = match e {
+                Error::Diverged { message, .. } => message,
+                other => other.to_string(),
+            };
+            lost = Some(ReferenceLost {
+                time: r.time,
+                step: r.step,
+                cause,
+            });
+        }
+        let live = use_reference && lost.is_none();
+        let (refw, lagrange) = if live {
             let lagrange = reference
                 .lagrange()
                 .zip(seed_joints)
@@ -377,14 +405,23 @@ pub fn simulate_with(
                 r.time,
                 r.closure_residual,
                 &r.closures,
-                use_reference.then(|| reference.closures()),
+                live.then(|| reference.closures()),
             );
         }
         if let Some(o) = options.observe {
-            o(r, refw, reference.motion().filter(|_| use_reference));
+            // Past a lost reference, NaN where it would be (one array shape for the run).
+            let gone = use_reference && !live;
+            let motion = reference
+                .motion()
+                .map(|m| if gone { &nan_motion[..m.len()] } else { m });
+            o(
+                r,
+                refw.or(gone.then_some(&nan_wrenches[..])),
+                motion.filter(|_| use_reference),
+            );
         }
         if let Some(l) = log.as_mut() {
-            let motion = reference.motion().filter(|_| use_reference);
+            let motion = reference.motion().filter(|_| live);
             // The closures' reference wrenches follow the joints'.
             let with_closures: Option<Vec<JointWrench>> = refw
                 .filter(|_| !r.closures.is_empty())
@@ -500,6 +537,7 @@ pub fn simulate_with(
             reference_substep: reference.substep().filter(|_| use_reference),
             impact_steps_skipped: tracker.skipped(),
             max_error: use_reference.then(|| tracker.errors().to_vec()),
+            reference_lost: lost,
             m12_sign: seed_joints.filter(|_| use_reference).map(|_| M12_SIGN_NOTE),
             warnings: sim.warnings(),
             load_warnings: model.warnings.clone(),

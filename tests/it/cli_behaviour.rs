@@ -555,20 +555,33 @@ fn impact_steps_skipped_counts_the_instants_at_a_stop_impact() {
 // ---------------------------------------------------------------------------------------------
 // Failures and exit statuses
 
-/// A run that diverges: an effort of 1e200 N·m on the 1 kg stop pendulum's pivot makes the
-/// first step's velocity ~1e200·dt/J and the next reaction (∝ q̇²) overflow: `Error::Diverged`,
-/// exit status 1, the message naming the step and the scenario file.
+/// A run that diverges: an effort of 1e200 N·m on a 1 kg pendulum's continuous pivot (no stop
+/// to hold it) makes the first step's velocity ~1e200·dt/J and the next reaction (∝ q̇²)
+/// overflow: `Error::Diverged` of the simulation itself, exit status 1, the message naming the
+/// step and the scenario file. (On the stop pendulum the stop holds the effort, and only the
+/// reference's explicit integration diverges: the run goes on without it, see
+/// `a_lost_reference_is_a_warning_unless_checked`.)
 #[test]
 fn a_diverging_run_is_an_error_with_status_1() {
     let dir = TempDir::new("cli-diverge");
+    std::fs::write(
+        dir.0.join("spinner.urdf"),
+        r#"<robot name="spinner">
+  <link name="world"/>
+  <joint name="pivot" type="continuous">
+    <parent link="world"/><child link="arm"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+  </joint>
+  <link name="arm"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+</robot>"#,
+    )
+    .unwrap();
     let sc = dir.0.join("diverge.toml");
     std::fs::write(
         &sc,
-        format!(
-            "robot = {:?}\ndt = 1e-3\nduration = 0.1\ngravity = [0.0, 0.0, -9.81]\n\
-             [joints.pivot]\neffort = \"1e200\"\nq0 = 1.0\n",
-            repo("tests/data/stop_pendulum.urdf").display().to_string()
-        ),
+        "robot = \"spinner.urdf\"\ndt = 1e-3\nduration = 0.1\ngravity = [0.0, 0.0, -9.81]\n\
+         [joints.pivot]\neffort = \"1e200\"\nq0 = 1.0\n",
     )
     .unwrap();
     let out = kinetostat(
@@ -585,6 +598,70 @@ fn a_diverging_run_is_an_error_with_status_1() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("diverged at step"), "{err}");
     assert!(err.contains("diverge.toml"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// A run whose reference fails part-way goes to its end: status 0, a warning saying from when
+/// there is no reference and why (the light hinge with damping 5 of
+/// `forward_reference::a_reference_that_diverges_leaves_the_run_whole`: decay rate 3.7e4 1/s,
+/// far beyond the explicit RK4's 2.8e3 1/s at its 1 ms substep), the log closed and readable;
+/// `--check-reference` makes the same run exit with status 1 after writing everything.
+#[test]
+fn a_lost_reference_is_a_warning_unless_checked() {
+    let dir = TempDir::new("cli-reference-lost");
+    let urdf = dir.0.join("stiff_hinge.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="stiff_hinge">
+  <link name="world"/>
+  <joint name="hinge" type="continuous">
+    <parent link="world"/><child link="arm"/>
+    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+    <dynamics damping="5"/>
+  </joint>
+  <link name="arm"><inertial><origin xyz="0 0 -0.05"/><mass value="0.05"/>
+    <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>
+</robot>"#,
+    )
+    .unwrap();
+    let sc = dir.0.join("stiff.toml");
+    std::fs::write(
+        &sc,
+        "robot = \"stiff_hinge.urdf\"\ndt = 1e-3\nduration = 0.2\ngravity = [0.0, 0.0, -9.81]\n\
+         [joints.hinge]\npassive = true\nq0 = 1.0\n",
+    )
+    .unwrap();
+    let log = dir.0.join("stiff.mcap");
+    let args = [
+        "simulate",
+        "--scenario",
+        sc.to_str().unwrap(),
+        "--out",
+        log.to_str().unwrap(),
+        "-q",
+    ];
+    let out = kinetostat(&dir.0, &args);
+    let (stdout, err) = (text(&out.stdout), text(&out.stderr));
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("no reference from t = "), "{err}");
+    assert!(err.contains("explicit RK4 integration diverged"), "{err}");
+    assert!(stdout.contains("no reference from t = "), "{stdout}");
+    let inspected = kinetostat(&dir.0, &["inspect", log.to_str().unwrap()]);
+    assert_eq!(
+        inspected.status.code(),
+        Some(0),
+        "{}",
+        text(&inspected.stderr)
+    );
+    let mut checked = args.to_vec();
+    checked.push("--check-reference");
+    let out = kinetostat(&dir.0, &checked);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--check-reference") && err.contains("the reference failed at t = "),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
 }
 

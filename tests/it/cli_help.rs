@@ -55,6 +55,7 @@ fn every_help_lists_exactly_the_options_its_command_takes() {
         "--no-meshes",
         "--reaction-joint",
         "--check-limits",
+        "--check-reference",
         "--quiet",
         "--verbose",
         "--help",

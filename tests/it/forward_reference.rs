@@ -667,3 +667,58 @@ fn ur5_passive_wrist_agrees_with_the_rnea() {
 /// The largest |reference − simulation| of a wrist joint at t = 0.5 s, dt = 1e-3 (see
 /// `ur5_passive_wrist_agrees_with_the_rnea`).
 const WRIST_AGREEMENT: f64 = 2e-2;
+
+// ---------------------------------------------------------------------------------------------
+// A reference that fails part-way does not take the run with it.
+
+/// A light pendulum on a stiffly damped hinge: c = 5 N·m·s/rad over M = m l² + I =
+/// 0.05 · 0.05² + 1e-5 = 1.35e-4 kg·m² is a decay rate of 3.7e4 1/s, and the reference's
+/// explicit RK4 at its substep of 1 ms is stable only below 2.8e3 1/s: it diverges within a few
+/// steps. rapier's implicit damping does not, so the simulation's own results stand, and
+/// the run goes to its end with the report saying from when it has no reference and why.
+#[test]
+fn a_reference_that_diverges_leaves_the_run_whole() {
+    let urdf = format!(
+        r#"<robot name="stiff_hinge">
+  <link name="world"/>
+  <joint name="hinge" type="continuous">
+    <parent link="world"/><child link="arm"/>
+    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <dynamics damping="5"/>
+  </joint>
+  <link name="arm">{}</link>
+</robot>"#,
+        inertial(0.05, [0.0, 0.0, -0.05], 1e-5)
+    );
+    let model = Model::from_urdf_str(&urdf, "stiff_hinge").unwrap();
+    let mut sc = Scenario::hold_still(&model, 1e-3, 0.5);
+    sc.set_drive(&model, "hinge", passive(1.0, 0.0)).unwrap();
+    let report = kinetostat::run::simulate(std::sync::Arc::new(model), sc, &[]).unwrap();
+    assert_eq!(report.steps, 500);
+    let lost = report
+        .reference_lost
+        .as_ref()
+        .expect("the explicit reference cannot follow this damping");
+    assert!(lost.step > 0 && lost.step < 50, "{lost:?}");
+    assert!(
+        lost.cause.contains("explicit RK4 integration diverged"),
+        "{lost:?}"
+    );
+    // The simulation itself: the hinge creeps down under its damping, the released energy
+    // mgl(cos q − cos q0) taken out by c q̇², never faster than gravity's torque allows:
+    // |q̇| ≤ m g l sin q0 / c = 4.1e-3 rad/s once the transient (3e-5 s) is over.
+    let end = report.times.last().unwrap();
+    let q = end.joints[0].position;
+    let v = end.joints[0].velocity;
+    assert!(q.is_finite() && v.is_finite());
+    assert!(
+        v.abs() <= 0.05 * 9.81 * 0.05 * 1.0f64.sin() / 5.0 * 1.01,
+        "{v}"
+    );
+    assert!(q < 1.0 && q > 1.0 - 0.5 * 4.2e-3, "{q}");
+    // The table says it, and the JSON carries it.
+    let table = report.to_table();
+    assert!(table.contains("no reference from t ="), "{table}");
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["reference_lost"]["step"], lost.step);
+}

@@ -7,7 +7,7 @@ use crate::dynamics::wrench::JointWrench;
 use crate::model::Model;
 use crate::output::sizing::Sizing;
 use crate::reference::ReferenceKind;
-use crate::text::{chars, widths, write_row};
+use crate::text::{chars, short, widths, write_row};
 pub use crate::text::{fixed, sci, unsigned_zero};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -195,6 +195,19 @@ impl JointError {
     }
 }
 
+/// The instant from which a run has no reference, and why: the reference failed there (an
+/// integration that diverged, a law it could not evaluate), and the run went on to its end
+/// without it.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceLost {
+    /// The first instant without a reference (s).
+    pub time: f64,
+    /// Its step.
+    pub step: usize,
+    /// What failed, in the reference's words.
+    pub cause: String,
+}
+
 /// A whole run's report.
 ///
 /// Serialized with every negative zero written as `0.0` (through a wrapping serializer, in
@@ -228,6 +241,10 @@ pub struct RunReport {
     /// Max errors against the analytic solution over every step, where one exists.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_error: Option<Vec<JointError>>,
+    /// The reference failed at this instant: `max_error` covers the instants before it, and
+    /// the simulation's own results run to the end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_lost: Option<ReferenceLost>,
     /// How M12's sign relates to the paper's ([`M12_SIGN_NOTE`]), for the seed robot.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub m12_sign: Option<&'static str>,
@@ -475,11 +492,24 @@ impl RunReport {
         if let Some(c) = &self.closures {
             c.write_table(&mut s);
         }
-        if let Some(errs) = &self.max_error {
+        if let Some(lost) = &self.reference_lost {
             let _ = writeln!(
                 s,
-                "\nlargest |simulated - reference| over all {} instants (t = 0 and every step); reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
-                self.steps + 1,
+                "\nno reference from t = {} s (step {}): {}\n  The simulation ran to its end; the errors below cover the {} instants before.",
+                short(lost.time),
+                lost.step,
+                lost.cause,
+                lost.step
+            );
+        }
+        if let Some(errs) = &self.max_error {
+            let covered = match &self.reference_lost {
+                Some(l) => format!("the {} instants before t = {} s", l.step, short(l.time)),
+                None => format!("all {} instants (t = 0 and every step)", self.steps + 1),
+            };
+            let _ = writeln!(
+                s,
+                "\nlargest |simulated - reference| over {covered}; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
             if let Some(h) = self.reference_substep.map(unsigned_zero) {

@@ -410,13 +410,25 @@ impl Dynamics {
                 self.rhs[u] = self.r[c];
             }
             if !cholesky(&mut self.fac[..nu * nu], nu) {
+                // A state that is no longer finite, or a matrix that is not: the explicit
+                // integration ran away, which says nothing about the robot's inertia.
+                let finite = x.iter().chain(v).all(|e| e.is_finite())
+                    && self.a[..nc * nc].iter().all(|e| e.is_finite());
+                let message = if finite {
+                    "in the forward-dynamics reference (RK4, no rapier) the mass matrix of the \
+                     free joints is not positive definite"
+                        .to_string()
+                } else {
+                    "the forward-dynamics reference's explicit RK4 integration diverged (its \
+                     state is no longer finite): its substep is too long for the free joints' \
+                     fastest dynamics, such as stiff joint damping on light links; the \
+                     simulation's own integration is not affected"
+                        .to_string()
+                };
                 return Err(Error::Diverged {
                     step: self.step,
                     time: t,
-                    message:
-                        "in the forward-dynamics reference (RK4, no rapier) the mass matrix of \
-                              the free joints is not positive definite (or not finite)"
-                            .to_string(),
+                    message,
                 });
             }
             chol_solve(&self.fac[..nu * nu], nu, &mut self.rhs[..nu]);
