@@ -248,11 +248,7 @@ pub fn reactions(
         let rt = r.transpose();
         let force = rt * f;
         let torque = rt * tau;
-        let actuation = match joint.kind {
-            JointKind::Fixed => 0.0,
-            JointKind::Revolute | JointKind::Continuous => torque.dot(&joint.axis),
-            JointKind::Prismatic => force.dot(&joint.axis),
-        };
+        let actuation = axial(joint, &force, &torque);
         out[j] = JointWrench {
             force,
             torque,
@@ -261,6 +257,16 @@ pub fn reactions(
             actuation,
             limit: 0.0,
         };
+    }
+}
+
+/// A wrench's component along its joint's axis (joint-frame force and torque): the torque's
+/// for a revolute joint, the force's for a prismatic one.
+fn axial(joint: &crate::model::Joint, force: &Vector3<f64>, torque: &Vector3<f64>) -> f64 {
+    match joint.kind {
+        JointKind::Fixed => 0.0,
+        JointKind::Revolute | JointKind::Continuous => torque.dot(&joint.axis),
+        JointKind::Prismatic => force.dot(&joint.axis),
     }
 }
 
@@ -286,11 +292,7 @@ pub fn superpose(
             let rt = pose.rotation.inverse();
             w.force = rt * w.force_world;
             w.torque = rt * w.torque_world;
-            w.actuation = match joint.kind {
-                JointKind::Fixed => 0.0,
-                JointKind::Revolute | JointKind::Continuous => w.torque.dot(&joint.axis),
-                JointKind::Prismatic => w.force.dot(&joint.axis),
-            };
+            w.actuation = axial(joint, &w.force, &w.torque);
             link = joint.parent;
         }
     }
