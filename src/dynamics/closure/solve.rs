@@ -47,8 +47,8 @@ pub(super) struct Work {
     /// G's entries (m × columns, column-major).
     g: Vec<f64>,
     /// Each closure's relative unit twist per loop joint (closure-major), from the rates'
-    /// Jacobian, for γ.
-    twists: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// closure pass, for γ.
+    twists: Vec<Twist>,
     /// Each row's world direction at the instant's poses, and each closure's frames there.
     pub(super) dirs: Vec<Vector3<f64>>,
     pub(super) frames: Vec<Frames>,
@@ -74,8 +74,7 @@ impl Loops {
     }
 
     /// The velocity rows' columns for `joints` at `poses` into `g` (m × joints.len(),
-    /// column-major), each row's world direction into `dirs`, and, with `cache`, each
-    /// closure's relative unit twist per joint and its frames.
+    /// column-major), and each row's world direction into `dirs`.
     fn jacobian_into(
         &self,
         model: &Model,
@@ -83,16 +82,11 @@ impl Loops {
         joints: &[usize],
         g: &mut Vec<f64>,
         dirs: &mut Vec<Vector3<f64>>,
-        mut cache: Option<(&mut Vec<Twist>, &mut Vec<Frames>)>,
     ) {
         let m = self.m;
         g.clear();
         g.resize(m * joints.len(), 0.0);
         dirs.clear();
-        if let Some((t, f)) = cache.as_mut() {
-            t.clear();
-            f.clear();
-        }
         let mut k = 0;
         for (c, rows) in self.closures.iter().zip(&self.rows) {
             let f = Frames::at(c, poses);
@@ -105,9 +99,6 @@ impl Loops {
             }));
             for (col, &j) in joints.iter().enumerate() {
                 let (w, v) = kinematics::unit_twist(model, &self.on_path, poses, c, j, &p);
-                if let Some((t, _)) = cache.as_mut() {
-                    t.push((w, v));
-                }
                 for (i, &row) in rows.iter().enumerate() {
                     g[col * m + k + i] = match row {
                         Row::Force(_) => dirs[k + i].dot(&v),
@@ -116,9 +107,6 @@ impl Loops {
                 }
             }
             k += rows.len();
-            if let Some((_, frames)) = cache.as_mut() {
-                frames.push(f);
-            }
         }
     }
 
@@ -130,7 +118,7 @@ impl Loops {
         joints: &[usize],
     ) -> DMatrix<f64> {
         let (mut g, mut dirs) = (Vec::new(), Vec::new());
-        self.jacobian_into(model, poses, joints, &mut g, &mut dirs, None);
+        self.jacobian_into(model, poses, joints, &mut g, &mut dirs);
         DMatrix::from_vec(self.m, joints.len(), g)
     }
 
@@ -213,7 +201,7 @@ impl Loops {
                     // Its own buffers: `g`, `dirs` and `frames` hold the instant's, for the
                     // loads.
                     let (g, dirs) = (&mut work.newton_g, &mut work.newton_dirs);
-                    self.jacobian_into(model, &poses, &self.dependent, g, dirs, None);
+                    self.jacobian_into(model, &poses, &self.dependent, g, dirs);
                     work.newton
                         .factor(&work.newton_g, self.m, self.dependent.len());
                     own = true;
