@@ -93,8 +93,8 @@ const POS_TOL: f64 = 1e-10;
 /// stated. The tool's angle is θ1 + q_elbow, with q_elbow = −θ1 from the loop solve, so its error
 /// is the loop solve's. A solve that stopped as soon as the residual is below 1e-12 m could
 /// leave up to 1e-12 / 0.25 m = 4e-12 rad through the forearm's 0.25 m lever; the stated solve
-/// goes on while each iteration at least halves the residual (docs/closed-chains.md, "What a
-/// step does"), which lands at rounding (~1e-15 rad), and that is what this bound holds it to.
+/// takes one more step once within the tolerance (docs/closed-chains.md, "What a step does"),
+/// which lands at rounding (~1e-15 rad), and that is what this bound holds it to.
 const TOOL_LEVEL_TOL: f64 = 1e-12;
 
 /// The closures' gap at the reported positions (the distance between each closure's two frame
