@@ -91,10 +91,11 @@ const POS_TOL: f64 = 1e-10;
 
 /// The tool's orientation over the parallelogram arm's run (rad): the bound, asserted as
 /// stated. The tool's angle is θ1 + q_elbow, with q_elbow = −θ1 from the loop solve, so its error
-/// is the loop solve's. A solve that stopped as soon as the residual is below 1e-12 m could
-/// leave up to 1e-12 / 0.25 m = 4e-12 rad through the forearm's 0.25 m lever; the stated solve
-/// takes one more step once within the tolerance (docs/closed-chains.md, "What a step does"),
-/// which lands at rounding (~1e-15 rad), and that is what this bound holds it to.
+/// is the loop solve's: at most the loop residual over the forearm's 0.25 m lever. The
+/// tolerance, 1e-12 m, could leave 4e-12 rad; the positions the run takes are the quintic
+/// guess where its residual stays within a tenth of that (1e-13 m: 4e-13 rad), Newton's
+/// converged iterate (rounding) elsewhere (docs/closed-chains.md, "What a step does"), and this
+/// bound holds them to the figure.
 const TOOL_LEVEL_TOL: f64 = 1e-12;
 
 /// The closures' gap at the reported positions (the distance between each closure's two frame
@@ -1421,6 +1422,41 @@ fn four_bar_with_a_spherical_closure_has_the_same_determinate_loads() {
     let run = run_text(&text);
     check_mobility(&run, 1, &FOUR_BAR_LOOP);
     check_four_bar(&run, fb_spin_up, "four-bar, spherical closure, spinning up");
+}
+
+/// The crank's law of `four_bar_with_a_kinked_law_stays_on_its_closed_form`: 2π rad/s, then
+/// from t = 0.4003 s a constant 6 rad/s² more (q and q̇ continuous, q̈ jumps off the time grid).
+fn fb_kinked(t: f64) -> (f64, f64, f64) {
+    let (q, qd, qdd) = fb_constant(t);
+    let s = t - 0.4003;
+    if s > 0.0 {
+        (q + 3.0 * s * s, qd + 6.0 * s, qdd + 6.0)
+    } else {
+        (q, qd, qdd)
+    }
+}
+
+/// A driver whose acceleration jumps: the passive joints' guess for t = 0.401 s (a quintic
+/// through the smooth motion before) misses the crank's extra 3 (0.0007 s)² = 1.5e-6 rad, so
+/// the loop there is off by about that times the crank's 0.1 m (1e-7 m, far beyond 1e-12). That
+/// instant's positions are solved again and set in the simulation before anything is reported
+/// (docs/closed-chains.md, "What a step does"), and every instant, the kink's included, is on
+/// the closed form within the same bounds as the smooth runs'.
+#[test]
+fn four_bar_with_a_kinked_law_stays_on_its_closed_form() {
+    let text = std::fs::read_to_string(robots().join("four_bar.toml")).unwrap();
+    let text = replaced(
+        &text,
+        "motion = \"2*PI*t\"",
+        "motion = \"2*PI*t + if(t > 0.4003, 3*(t - 0.4003)^2, 0)\"",
+    );
+    let run = run_text(&text);
+    assert_eq!(run.steps.len(), 1001);
+    check_four_bar(
+        &run,
+        fb_kinked,
+        "four-bar, a crank law whose acceleration jumps",
+    );
 }
 
 fn check_parallelogram(run: &Run, psi_law: fn(f64) -> (f64, f64, f64), what: &str) {

@@ -5,14 +5,14 @@
 //! **drivers** (prescribed) and its **dependent** joints (declared passive): the drivers' laws
 //! and the closures fix the dependent joints' motion.
 //!
-//! * **Positions.** Newton on φ = 0 in the dependent coordinates, to |φ| ≤ 1e-12 (m or rad).
-//!   Along a run it starts from the quintic through the last two instants' positions,
-//!   velocities and accelerations (within O(dt⁶) of the solution: 1e-15 on the examples) and
-//!   takes steps with the last instant's factored Jacobian; a guess already within the
-//!   tolerance gets one step, whose residual is measured at the next instant on the poses the
-//!   run reached. At t = 0 it starts from the start pose (the URDF's zero pose and the passive
-//!   joints' `q0`), which chooses the assembly branch (elbow up or down): the branch Newton
-//!   reaches from there.
+//! * **Positions.** Along a run, the quintic through the last two instants' positions (each
+//!   corrected by its instant's Newton step), velocities and accelerations (within O(dt⁶) of
+//!   the loops: 1e-14 on the examples); where its residual was last above a tenth of the
+//!   tolerance, Newton on φ = 0 in the dependent coordinates with the last instant's factored
+//!   Jacobian, to |φ| ≤ 1e-12 (m or rad). The residual is measured at the next instant on the
+//!   poses the run reached, and a guess that missed is solved again there. At t = 0 Newton
+//!   starts from the start pose (the URDF's zero pose and the passive joints' `q0`), which
+//!   chooses the assembly branch (elbow up or down): the branch Newton reaches from there.
 //! * **Velocities and accelerations** exactly: G_d q̇_d = −G_p q̇_p and G_d q̈_d = −γ, with G the
 //!   velocity rows and γ the rest of their time derivative (`kinematics`), by a
 //!   least-squares solve that is exact where the rows are consistent.
@@ -46,6 +46,11 @@ use solve::Work;
 
 /// The position tolerance of the loop equations (m for forces' rows, rad for moments').
 pub const POSITION_TOLERANCE: f64 = 1e-12;
+/// A predictor whose last residual is at most this (a tenth of the tolerance) is taken without
+/// Newton: its residual changes smoothly along a run (it is O(dt⁶) in the motion's sixth
+/// derivative), it is measured at the next instant on the poses reached, and where it exceeds
+/// the tolerance there (a law whose derivatives jump) the positions are solved and set again.
+const PREDICTION_TOLERANCE: f64 = 1e-13;
 /// Newton iterations allowed per instant.
 const MAX_NEWTON: usize = 50;
 /// A singular value of G below this fraction of the largest counts as zero (rank).
@@ -139,8 +144,18 @@ pub(crate) struct Loops {
     pub(crate) q_prev: Vec<f64>,
     pub(crate) qd_prev: Vec<f64>,
     pub(crate) qdd_prev: Vec<f64>,
-    /// The largest |φ| after the last position solve (for the next instant).
+    /// The largest |φ| after the last position solve (for the next instant; loops that move
+    /// freely).
     pub(crate) residual: f64,
+    /// The last known residual of the predictor alone (the quintic guess before Newton), and
+    /// whether the positions of the current instant are that guess alone (no Newton step).
+    predicted: f64,
+    predicted_only: bool,
+    /// The residual of the last position solve's guess.
+    guess_residual: f64,
+    /// The dependent joints' Newton correction at the current instant, −G_d⁺ φ (indexed by
+    /// joint): what the predictor's basis is corrected by.
+    pub(crate) correction: Vec<f64>,
     /// The largest |φ| at the current instant.
     pub(crate) residual_now: f64,
     /// G_d at the current instant, as its thin QR factors (once `factored`).
@@ -298,6 +313,10 @@ impl Loops {
             qd_prev: vec![0.0; nj],
             qdd_prev: vec![0.0; nj],
             residual: 0.0,
+            predicted: f64::INFINITY,
+            predicted_only: false,
+            guess_residual: f64::INFINITY,
+            correction: vec![0.0; nj],
             residual_now: 0.0,
             factor: Factor::default(),
             factored: false,

@@ -4,7 +4,7 @@
 
 use super::factor::Factor;
 use super::kinematics::{self, Frames, Row};
-use super::{Loops, MAX_NEWTON, POSITION_TOLERANCE, names};
+use super::{Loops, MAX_NEWTON, POSITION_TOLERANCE, PREDICTION_TOLERANCE, names};
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
@@ -53,6 +53,8 @@ pub(super) struct Work {
     pub(super) dirs: Vec<Vector3<f64>>,
     pub(super) frames: Vec<Frames>,
     rhs: Vec<f64>,
+    /// The residuals at the instant's poses.
+    phi_now: Vec<f64>,
     x: Vec<f64>,
     lsq: Vec<f64>,
     step: Vec<f64>,
@@ -158,6 +160,9 @@ impl Loops {
             }
             self.residuals(&poses, &mut phi);
             let res = phi.amax();
+            if it == 0 {
+                self.guess_residual = res;
+            }
             if !res.is_finite() {
                 outcome = (f64::INFINITY, it);
                 break;
@@ -299,7 +304,10 @@ impl Loops {
     }
 
     /// The dependent joints' velocities and accelerations at the instant of `poses`, from
-    /// every other joint's `qd`, `qdd` (written into `qd`, `qdd`); an error at a singular pose.
+    /// every other joint's `qd`, `qdd` (written into `qd`, `qdd`), and the Newton correction
+    /// of the dependent positions there (`correction`); an error at a singular pose. `false`
+    /// (nothing solved) where the poses are the predictor's alone and its residual exceeds the
+    /// tolerance: the positions must be solved ([`Loops::solve_now`]) and set again.
     pub(crate) fn rates(
         &mut self,
         model: &Model,
@@ -307,13 +315,19 @@ impl Loops {
         qd: &mut [f64],
         qdd: &mut [f64],
         t: f64,
-    ) -> Result<()> {
+    ) -> Result<bool> {
         let nd = self.dependent.len();
         let m = self.m;
         let mut w = self.work_solve.take().unwrap_or_default();
         let res = self.instant(model, poses, &mut w);
+        if self.predicted_only && !res.is_nan() {
+            self.predicted = res;
+        }
         if res.is_nan() || res > POSITION_TOLERANCE {
             self.work_solve = Some(w);
+            if self.predicted_only && res.is_finite() {
+                return Ok(false);
+            }
             return Err(Error::scenario(
                 "closures",
                 format!(
@@ -323,11 +337,41 @@ impl Loops {
             ));
         }
         self.residual_now = res;
+        w.phi_now.clear();
+        w.phi_now.extend_from_slice(&w.lsq[..m]);
         self.factor.factor(&w.g[..m * nd], m, nd);
         self.factored = true;
-        let result = self.rates_from_factor(model, poses, qd, qdd, t, &mut w);
+        let mut result = self.rates_from_factor(model, poses, qd, qdd, t, &mut w);
+        if result.is_ok() {
+            // The positions' Newton step at this instant, for the next instant's guess.
+            match self
+                .factor
+                .least_squares(&w.phi_now, &mut w.step, &mut w.lsq, false)
+            {
+                Some(_) => {
+                    for (i, &j) in self.dependent.iter().enumerate() {
+                        self.correction[j] = -w.step[i];
+                    }
+                }
+                None => {
+                    result = Err(Error::scenario(
+                        "closures",
+                        "the loop's position correction failed",
+                    ))
+                }
+            }
+        }
         self.work_solve = Some(w);
-        result
+        result.map(|()| true)
+    }
+
+    /// The dependent positions of `q` solved again at the current instant (a predictor that
+    /// missed, see [`Loops::rates`]), from their values there; an error where Newton does not
+    /// converge.
+    pub(crate) fn solve_now(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
+        self.predicted_only = false;
+        self.predicted = f64::INFINITY;
+        self.advance_positions(model, q, t)
     }
 
     /// One pass over the closures at the instant's `poses`: their frames, the rows' world
@@ -485,25 +529,30 @@ impl Loops {
     }
 
     /// The dependent joints' positions at the next instant, solved from `q` (every joint's
-    /// position there, the dependent ones' Taylor guesses), into `q_next`; an error naming the
-    /// instant where Newton does not converge.
+    /// position there, the dependent ones' guesses), into `q_next`; an error naming the instant
+    /// where Newton does not converge. A guess whose last residual was within
+    /// [`PREDICTION_TOLERANCE`] is taken as it is (its residual is measured at the next
+    /// instant, [`Loops::rates`]).
     pub(crate) fn advance_positions(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
-        let (res, iters) = self.solve_positions(model, q, true);
-        if res.is_nan() || res > POSITION_TOLERANCE {
-            return Err(Error::scenario(
-                "closures",
-                format!(
-                    "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, drivers the loops do not allow away from the start pose, where a singular pose can hide it, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
-                    names(model, &self.dependent),
-                    if self.factored {
-                        self.factor.conditioning()
-                    } else {
-                        f64::NAN
-                    }
-                ),
-            ));
+        self.predicted_only = self.predicted <= PREDICTION_TOLERANCE;
+        if !self.predicted_only {
+            let (res, iters) = self.solve_positions(model, q, true);
+            self.predicted = self.guess_residual;
+            if res.is_nan() || res > POSITION_TOLERANCE {
+                return Err(Error::scenario(
+                    "closures",
+                    format!(
+                        "the loop equations do not converge at t = {t} s (residual {res:.3e} after {iters} Newton steps): the mechanism cannot follow its drivers there (a limit of its workspace, a dead centre or toggle of the passive joints {}, drivers the loops do not allow away from the start pose, where a singular pose can hide it, or a step too long for the motion); the loop Jacobian's conditioning one step before was {:.3e} (it falls towards 0 at a singular pose)",
+                        names(model, &self.dependent),
+                        if self.factored {
+                            self.factor.conditioning()
+                        } else {
+                            f64::NAN
+                        }
+                    ),
+                ));
+            }
         }
-        self.residual = res;
         for &j in &self.dependent {
             self.q_next[j] = q[j];
         }

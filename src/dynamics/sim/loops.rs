@@ -7,9 +7,56 @@ use crate::error::Result;
 
 impl Simulation {
     /// Solves the loops at t_n (rates) and for t_{n+1} (positions); nothing without closures.
+    /// Where the positions reached are a predictor's that missed the tolerance, they are solved
+    /// at t_n and set in rapier first.
     pub(super) fn solve_loops(&mut self, t: f64, t_next: f64) -> Result<()> {
-        let Some(loops) = self.loops.as_mut() else {
+        if self.solve_loops_at(t, t_next)? {
             return Ok(());
+        }
+        self.repair_loops(t)?;
+        if self.solve_loops_at(t, t_next)? {
+            Ok(())
+        } else {
+            Err(crate::error::Error::scenario(
+                "closures",
+                format!("the loop positions solved again at t = {t} s are not on the loops"),
+            ))
+        }
+    }
+
+    /// The dependent joints' positions at t_n solved from the predictor's and set in rapier
+    /// (its poses and the snapshot follow).
+    fn repair_loops(&mut self, t: f64) -> Result<()> {
+        let loops = self.loops.as_mut().expect("loops");
+        let mut q = self.curr.q.clone();
+        for &j in &loops.dependent {
+            q[j] = loops.q[j];
+        }
+        loops.solve_now(&self.model, &mut q, t)?;
+        let mb = self
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+            .expect("multibody");
+        let mut disp = vec![0.0; mb.ndofs()];
+        for &j in &loops.dependent {
+            if let Some(k) = self.dof[j] {
+                disp[k] = q[j] - self.curr.q[j];
+            }
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&self.bodies, false);
+        mb.update_rigid_bodies(&mut self.bodies, true);
+        let mut curr = std::mem::take(&mut self.curr);
+        self.read_snapshot_into(&mut curr);
+        self.curr = curr;
+        Ok(())
+    }
+
+    /// [`Simulation::solve_loops`] on the poses as they are; `false` where they must be
+    /// solved again first.
+    fn solve_loops_at(&mut self, t: f64, t_next: f64) -> Result<bool> {
+        let Some(loops) = self.loops.as_mut() else {
+            return Ok(true);
         };
         let nj = self.model.joints.len();
         let dt = self.scenario.dt;
@@ -21,7 +68,7 @@ impl Simulation {
         loops.residual_now = loops.residual;
         // Loops that move freely are rapier's (with the projection after each step).
         if loops.free {
-            return Ok(());
+            return Ok(true);
         }
         // Every other joint's rates at t_n: a prescribed joint's from its law, a free joint's
         // velocity from rapier (its acceleration does not enter the loops' relative motion).
@@ -56,14 +103,17 @@ impl Simulation {
                 }
             }
         }
-        loops.rates(&self.model, &self.curr.poses, &mut qd, &mut qdd, t)?;
+        if !loops.rates(&self.model, &self.curr.poses, &mut qd, &mut qdd, t)? {
+            loops.work = (q, qd, qdd);
+            return Ok(false);
+        }
         // The positions at t_{n+1}: the drivers on their laws, the passive joints from the
-        // quintic through this instant's and the last one's positions, velocities and
-        // accelerations (exact to O(dt⁶): Newton then takes it to rounding in one or two
-        // iterations); at the first instant, from its Taylor step. Past the run's end (nothing
-        // reported) the guess alone.
+        // quintic through this instant's and the last one's positions (each with its Newton
+        // correction at its instant), velocities and accelerations (exact to O(dt⁶): within
+        // rounding on the examples, and Newton takes it there where it is not); at the first
+        // instant, from its Taylor step. Past the run's end (nothing reported) the guess alone.
         for &j in &loops.dependent {
-            let (q1, v1, a1) = (q[j], qd[j], qdd[j]);
+            let (q1, v1, a1) = (q[j] + loops.correction[j], qd[j], qdd[j]);
             q[j] = if self.n > 0 {
                 let (q0, v0, a0) = (loops.q_prev[j], loops.qd_prev[j], loops.qdd_prev[j]);
                 32.0 * q1 - 31.0 * q0 - dt * (16.0 * v1 + 14.0 * v0)
@@ -94,7 +144,7 @@ impl Simulation {
             }
         }
         loops.work = (q, qd, qdd);
-        Ok(())
+        Ok(true)
     }
 }
 
