@@ -6,13 +6,15 @@
 //! and the closures fix the dependent joints' motion.
 //!
 //! * **Positions.** Along a run, the quintic through the last two instants' positions (each
-//!   corrected by its instant's Newton step), velocities and accelerations (within O(dt⁶) of
-//!   the loops: 1e-14 on the examples); where its residual was last above a tenth of the
-//!   tolerance, Newton on φ = 0 in the dependent coordinates with the last instant's factored
-//!   Jacobian, to |φ| ≤ 1e-12 (m or rad). The residual is measured at the next instant on the
-//!   poses the run reached, and a guess that missed is solved again there. At t = 0 Newton
-//!   starts from the start pose (the URDF's zero pose and the passive joints' `q0`), which
-//!   chooses the assembly branch (elbow up or down): the branch Newton reaches from there.
+//!   plus its instant's Newton correction), velocities and accelerations (within O(dt⁶) of
+//!   the loops: 2e-14 to 3e-14 on the examples); beside free joints, or where its residual
+//!   was last above a tenth of the tolerance, Newton on φ = 0 in the dependent coordinates
+//!   with the last instant's factored Jacobian, to |φ| ≤ 1e-12 (m or rad). The residual is
+//!   measured at the next instant on the poses the run reached, and a guess taken alone that
+//!   is off by more than a tenth of the tolerance there is solved again and set in rapier.
+//!   At t = 0 Newton starts from the start pose (the URDF's zero pose and the passive joints'
+//!   `q0`), which chooses the assembly branch (elbow up or down): the branch Newton reaches
+//!   from there.
 //! * **Velocities and accelerations** exactly: G_d q̇_d = −G_p q̇_p and G_d q̈_d = −γ, with G the
 //!   velocity rows and γ the rest of their time derivative (`kinematics`), by a
 //!   least-squares solve that is exact where the rows are consistent.

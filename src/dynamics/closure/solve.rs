@@ -306,8 +306,9 @@ impl Loops {
     /// The dependent joints' velocities and accelerations at the instant of `poses`, from
     /// every other joint's `qd`, `qdd` (written into `qd`, `qdd`), and the Newton correction
     /// of the dependent positions there (`correction`); an error at a singular pose. `false`
-    /// (nothing solved) where the poses are the predictor's alone and its residual exceeds the
-    /// tolerance: the positions must be solved ([`Loops::solve_now`]) and set again.
+    /// (nothing solved) where the poses are the predictor's alone and its residual exceeds
+    /// [`PREDICTION_TOLERANCE`]: the positions must be solved ([`Loops::solve_now`]) and set
+    /// again.
     pub(crate) fn rates(
         &mut self,
         model: &Model,
@@ -323,11 +324,14 @@ impl Loops {
         if self.predicted_only && !res.is_nan() {
             self.predicted = res;
         }
+        // A guess taken alone is held to a tenth of the tolerance (what Newton's iterate would
+        // reach is not left in the positions).
+        if self.predicted_only && res.is_finite() && res > PREDICTION_TOLERANCE {
+            self.work_solve = Some(w);
+            return Ok(false);
+        }
         if res.is_nan() || res > POSITION_TOLERANCE {
             self.work_solve = Some(w);
-            if self.predicted_only && res.is_finite() {
-                return Ok(false);
-            }
             return Err(Error::scenario(
                 "closures",
                 format!(
@@ -371,7 +375,7 @@ impl Loops {
     pub(crate) fn solve_now(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
         self.predicted_only = false;
         self.predicted = f64::INFINITY;
-        self.advance_positions(model, q, t)
+        self.advance_positions(model, q, t, false)
     }
 
     /// One pass over the closures at the instant's `poses`: their frames, the rows' world
@@ -530,11 +534,18 @@ impl Loops {
 
     /// The dependent joints' positions at the next instant, solved from `q` (every joint's
     /// position there, the dependent ones' guesses), into `q_next`; an error naming the instant
-    /// where Newton does not converge. A guess whose last residual was within
-    /// [`PREDICTION_TOLERANCE`] is taken as it is (its residual is measured at the next
-    /// instant, [`Loops::rates`]).
-    pub(crate) fn advance_positions(&mut self, model: &Model, q: &mut [f64], t: f64) -> Result<()> {
-        self.predicted_only = self.predicted <= PREDICTION_TOLERANCE;
+    /// where Newton does not converge. With `guess_alone` (no joint's dynamics is integrated
+    /// with the step's positions, so a guess that misses can still be set right at its instant),
+    /// a guess whose last residual was within [`PREDICTION_TOLERANCE`] is taken as it is (its
+    /// residual is measured at the next instant, [`Loops::rates`]).
+    pub(crate) fn advance_positions(
+        &mut self,
+        model: &Model,
+        q: &mut [f64],
+        t: f64,
+        guess_alone: bool,
+    ) -> Result<()> {
+        self.predicted_only = guess_alone && self.predicted <= PREDICTION_TOLERANCE;
         if !self.predicted_only {
             let (res, iters) = self.solve_positions(model, q, true);
             self.predicted = self.guess_residual;

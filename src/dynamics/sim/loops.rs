@@ -14,14 +14,8 @@ impl Simulation {
             return Ok(());
         }
         self.repair_loops(t)?;
-        if self.solve_loops_at(t, t_next)? {
-            Ok(())
-        } else {
-            Err(crate::error::Error::scenario(
-                "closures",
-                format!("the loop positions solved again at t = {t} s are not on the loops"),
-            ))
-        }
+        // Newton's positions now: the rates either solve or fail with their own error.
+        self.solve_loops_at(t, t_next).map(|_| ())
     }
 
     /// The dependent joints' positions at t_n solved from the predictor's and set in rapier
@@ -107,13 +101,15 @@ impl Simulation {
             loops.work = (q, qd, qdd);
             return Ok(false);
         }
+        // A kept mimic against the loop, at the positions the instant reached.
+        loops.check_mimics(&self.model, &q, t)?;
         // The positions at t_{n+1}: the drivers on their laws, the passive joints from the
         // quintic through this instant's and the last one's positions (each with its Newton
         // correction at its instant), velocities and accelerations (exact to O(dt⁶): within
         // rounding on the examples, and Newton takes it there where it is not); at the first
         // instant, from its Taylor step. Past the run's end (nothing reported) the guess alone.
         for &j in &loops.dependent {
-            let (q1, v1, a1) = (q[j] + loops.correction[j], qd[j], qdd[j]);
+            let (q1, v1, a1) = (self.curr.q[j] + loops.correction[j], qd[j], qdd[j]);
             q[j] = if self.n > 0 {
                 let (q0, v0, a0) = (loops.q_prev[j], loops.qd_prev[j], loops.qdd_prev[j]);
                 32.0 * q1 - 31.0 * q0 - dt * (16.0 * v1 + 14.0 * v0)
@@ -132,8 +128,10 @@ impl Simulation {
                     loops.q_next[j] = q[j];
                 }
             }
-            loops.advance_positions(&self.model, &mut q, t_next)?;
-            loops.check_mimics(&self.model, &q, t_next)?;
+            // The guess alone only where every joint is prescribed: beside free joints the
+            // step's positions enter their dynamics, and a guess that missed could not be
+            // set right afterwards.
+            loops.advance_positions(&self.model, &mut q, t_next, self.kinematic_only)?;
         } else {
             for &j in &loops.dependent {
                 loops.q_next[j] = q[j];
