@@ -154,6 +154,17 @@ enum Command {
         /// An MCAP file written by `simulate`.
         file: PathBuf,
     },
+    /// Make a run file whole that was never finished (a run killed, out of memory, a power
+    /// cut): every message that can be read, in order, with the attachments and metadata, into
+    /// a new indexed file.
+    Recover {
+        /// The unfinished MCAP file.
+        file: PathBuf,
+        /// The file to write (default: FILE with `.recovered.mcap` for `.mcap`); the layout
+        /// beside FILE, if any, is copied beside it.
+        #[arg(long, value_name = "FILE.mcap")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// `kinetostat sweep merge`: its own command line, so that `sweep merge --help` describes it.

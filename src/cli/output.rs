@@ -8,6 +8,17 @@ use super::*;
 pub(super) fn parent_folder(out: &Path, what: &'static str) -> Result<(), Error> {
     match out.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => {
+            // The nearest part of the path that exists must be a folder.
+            if let Some(file) = dir.ancestors().find(|a| a.exists()).filter(|a| !a.is_dir()) {
+                return Err(Error::Output {
+                    path: out.to_path_buf(),
+                    what,
+                    message: format!(
+                        "{} is a file, not a folder: the file cannot be made inside it",
+                        file.display()
+                    ),
+                });
+            }
             std::fs::create_dir_all(dir).map_err(|e| Error::Output {
                 path: out.to_path_buf(),
                 what,

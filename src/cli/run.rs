@@ -358,5 +358,57 @@ pub(super) fn run(cli: Cli) -> Result<(), Error> {
             print!("{}", kinetostat::output::inspect::inspect(&file)?);
             Ok(())
         }
+        Command::Recover { file, out } => {
+            let out = out.unwrap_or_else(|| {
+                let stem = file.file_stem().map(|s| s.to_string_lossy().into_owned());
+                file.with_file_name(format!("{}.recovered.mcap", stem.unwrap_or_default()))
+            });
+            output::parent_folder(&out, "the recovered run file")?;
+            let r = kinetostat::output::recover::recover(&file, &out)?;
+            let layout = kinetostat::output::layout::layout_path(&file);
+            let copied = layout.is_file()
+                && std::fs::copy(&layout, kinetostat::output::layout::layout_path(&out)).is_ok();
+            let s = &r.scan;
+            let what = if s.finished {
+                "the file was finished; copied".to_string()
+            } else {
+                format!(
+                    "read up to where {}",
+                    s.cut.as_deref().unwrap_or("the file ends")
+                )
+            };
+            eprintln!(
+                "kinetostat: {}: kept {} messages{} ({} complete chunks; {what}){}{} into {}{}",
+                file.display(),
+                s.messages,
+                s.last_time
+                    .map(|t| format!(" up to t = {t:.6} s"))
+                    .unwrap_or_default(),
+                s.complete_chunks,
+                if s.attachments + s.metadata > 0 {
+                    format!(
+                        ", {} attachments and {} metadata records",
+                        s.attachments, s.metadata
+                    )
+                } else {
+                    String::new()
+                },
+                if r.orphans > 0 {
+                    format!(
+                        "; {} messages left out (their channel was not in what could be read)",
+                        r.orphans
+                    )
+                } else {
+                    String::new()
+                },
+                out.display(),
+                if copied {
+                    " (its layout copied beside it)"
+                } else {
+                    ""
+                },
+            );
+            Ok(())
+        }
     }
 }

@@ -19,9 +19,33 @@ pub fn inspect(path: &Path) -> Result<String> {
             "it is not an MCAP file (it does not begin with MCAP's magic bytes); inspect reads the .mcap files simulate writes".into(),
         ));
     }
-    let summary = mcap::Summary::read(&bytes)
-        .map_err(|e| bad(format!("it is an MCAP file, but not a readable one: {e}")))?
-        .ok_or_else(|| bad("the file has no summary section (was it finished?)".into()))?;
+    let summary = match mcap::Summary::read(&bytes) {
+        Ok(Some(s)) => s,
+        failed => {
+            // A run that never finished its file: say what can still be read.
+            let scan = crate::output::recover::scan(&bytes, &mut |_| Ok(()))?;
+            if scan.messages > 0 || !scan.finished {
+                return Err(bad(format!(
+                    "unfinished run file: {} messages readable{} ({}; {}); `kinetostat recover {}` makes it whole",
+                    scan.messages,
+                    scan.last_time
+                        .map(|t| format!(" up to t = {t:.6} s"))
+                        .unwrap_or_default(),
+                    if scan.finished {
+                        "its summary is damaged".to_string()
+                    } else {
+                        "it has no summary: the run that wrote it did not finish".to_string()
+                    },
+                    scan.cut.as_deref().unwrap_or("its data section is whole"),
+                    path.display()
+                )));
+            }
+            return Err(bad(match failed {
+                Err(e) => format!("it is an MCAP file, but not a readable one: {e}"),
+                _ => "the file has no summary section (was it finished?)".into(),
+            }));
+        }
+    };
     let mut s = String::new();
     let _ = writeln!(s, "{}: {} bytes", path.display(), bytes.len());
     if let Some(st) = &summary.stats {

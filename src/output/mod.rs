@@ -10,5 +10,6 @@ pub mod inspect;
 pub mod layout;
 pub mod log;
 pub(crate) mod plot;
+pub mod recover;
 pub mod report;
 pub mod sizing;

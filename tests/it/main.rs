@@ -31,6 +31,7 @@ mod piecewise_laws;
 mod pinocchio_reference;
 mod rapier_patch;
 mod readme_excerpts;
+mod recovery;
 mod reference_independence;
 mod rnea;
 mod robots;

@@ -4,10 +4,6 @@
 use super::*;
 
 impl LogWriter {
-    pub(super) fn io(&self, e: impl std::fmt::Display) -> Error {
-        log_error(&self.path, e)
-    }
-
     /// Creates the file and writes the channels, the robot, the description, the attachment and
     /// the metadata.
     /// `lagrange`: the run has the seed's Lagrange solution (channels `/analytic/lagrange`,
@@ -31,12 +27,12 @@ impl LogWriter {
             .library(format!("kinetostat {}", env!("CARGO_PKG_VERSION")));
         let mut writer = options
             .create(BufWriter::new(file))
-            .map_err(|e| log_error(&path, e))?;
+            .map_err(|e| mcap_error(&path, e))?;
         let model = setup.model;
         let add_schema =
             |w: &mut mcap::Writer<BufWriter<File>>, name: &str, enc: &str, data: &[u8]| {
                 w.add_schema(name, enc, data)
-                    .map_err(|e| log_error(&path, e))
+                    .map_err(|e| mcap_error(&path, e))
             };
         let proto = |s: Option<foxglove::Schema>| s.expect("foxglove messages have schemas");
         let tf_schema = proto(fm::FrameTransforms::get_schema());
@@ -63,7 +59,7 @@ impl LogWriter {
         let add_channel =
             |w: &mut mcap::Writer<BufWriter<File>>, sid: u16, topic: &str, enc: &str| {
                 w.add_channel(sid, topic, enc, &none)
-                    .map_err(|e| log_error(&path, e))
+                    .map_err(|e| mcap_error(&path, e))
             };
         let tf = add_channel(&mut writer, tf_sid, "/tf", "protobuf")?;
         let robot = add_channel(&mut writer, scene_sid, "/robot", "protobuf")?;
@@ -257,6 +253,7 @@ impl LogWriter {
             scene_entity[l] = Some(e);
         }
         let mut log = LogWriter {
+            chunk_start: None,
             refit,
             writer,
             path: path.clone(),
@@ -433,14 +430,14 @@ impl LogWriter {
                 media_type: "application/xml".into(),
                 data: std::borrow::Cow::Borrowed(model.urdf.as_bytes()),
             })
-            .map_err(|e| log_error(&path, e))?;
+            .map_err(|e| mcap_error(&path, e))?;
         for (name, map) in scenario_metadata(setup, &log.arrows) {
             log.writer
                 .write_metadata(&mcap::records::Metadata {
                     name: name.into(),
                     metadata: map,
                 })
-                .map_err(|e| log_error(&path, e))?;
+                .map_err(|e| mcap_error(&path, e))?;
         }
         Ok(log)
     }

@@ -324,10 +324,16 @@ struct Refit {
 }
 
 /// The file and the message builders; lives on the writer thread once the file is set up.
+/// The longest span of logged time (s) one chunk of a run file holds (a chunk also ends at
+/// 1 MiB of records, whichever comes first).
+const CHUNK_SPAN: f64 = 0.5;
+
 struct LogWriter {
     /// The layout to frame again at the end, for a run with free joints.
     refit: Option<Refit>,
     writer: mcap::Writer<BufWriter<File>>,
+    /// The log time of the first instant in the chunk being written.
+    chunk_start: Option<f64>,
     path: PathBuf,
     channels: Channels,
     sequence: u32,
@@ -359,6 +365,24 @@ struct LogWriter {
     joints_msg: JointStates,
     /// Warnings found while writing (missing meshes, ...).
     pub warnings: Vec<String>,
+}
+
+/// An error's message followed by its sources' (mcap's I/O error says only "I/O error from
+/// writing"; the operating system's reason, such as "No space left on device", is its source).
+pub(crate) fn with_sources(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut source = e.source();
+    while let Some(inner) = source {
+        s.push_str(": ");
+        s.push_str(&inner.to_string());
+        source = inner.source();
+    }
+    s
+}
+
+/// A writer's error on the run file `path`, with its sources.
+fn mcap_error(path: &Path, e: mcap::McapError) -> Error {
+    log_error(path, with_sources(&e))
 }
 
 fn log_error(path: &Path, e: impl std::fmt::Display) -> Error {

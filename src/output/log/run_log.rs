@@ -22,14 +22,20 @@ struct Item {
 const BATCH: usize = 64;
 
 /// Batches in flight between the simulation and the writer thread: enough to ride out the
-/// writer's pauses (a chunk being finished), bounded so a slow disk cannot fill the memory.
-const QUEUE: usize = 16;
+/// writer's pauses (a chunk being finished), bounded so a slow disk cannot fill the memory and
+/// a killed run loses little: with the batch being filled and the one being written, at most
+/// (QUEUE + 2) · BATCH = 384 logged instants (0.38 s at the default 1 kHz at most) wait
+/// outside the file, besides the chunk being written (at most 0.5 s, `CHUNK_SPAN`).
+const QUEUE: usize = 4;
 
 /// A batch of logged instants; `items[..used]` are filled, the rest are spare buffers.
 #[derive(Default)]
 struct Batch {
     items: Vec<Item>,
     used: usize,
+    /// After its items, the writer says how many messages it has handed to the file so far
+    /// ([`RunLog::sync`]).
+    sync: bool,
 }
 
 /// What the writer thread ends with: the first error met while logging, and the finished
@@ -47,6 +53,7 @@ type WriterOutcome = (Option<Error>, Result<(u64, Option<Duration>)>);
 pub struct RunLog {
     tx: Option<std::sync::mpsc::SyncSender<Batch>>,
     back: std::sync::mpsc::Receiver<Batch>,
+    synced: std::sync::mpsc::Receiver<u64>,
     batch: Batch,
     handle: Option<std::thread::JoinHandle<WriterOutcome>>,
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
@@ -71,6 +78,7 @@ impl RunLog {
         let warnings = std::mem::take(&mut w.warnings);
         let (tx, rx) = mpsc::sync_channel::<Batch>(QUEUE);
         let (back_tx, back) = mpsc::channel::<Batch>();
+        let (synced_tx, synced) = mpsc::channel::<u64>();
         let failed = Arc::new(AtomicBool::new(false));
         let failure = Arc::new(Mutex::new(None));
         let (f1, f2) = (failed.clone(), failure.clone());
@@ -97,6 +105,9 @@ impl RunLog {
                             first_error = Some(e);
                         }
                     }
+                    if batch.sync {
+                        let _ = synced_tx.send(w.messages);
+                    }
                     // Hand the buffers back; the run may have ended, then they are dropped.
                     let _ = back_tx.send(batch);
                 }
@@ -110,6 +121,7 @@ impl RunLog {
         Ok(RunLog {
             tx: Some(tx),
             back,
+            synced,
             batch: Batch::default(),
             handle: Some(handle),
             failed,
@@ -194,11 +206,32 @@ impl RunLog {
         }
         let mut next = self.back.try_recv().unwrap_or_default();
         next.used = 0;
+        next.sync = false;
         let full = std::mem::replace(&mut self.batch, next);
         match &self.tx {
             Some(tx) if tx.send(full).is_ok() => Ok(()),
             _ => Err(self.failure()),
         }
+    }
+
+    /// Waits until the writer thread has handed every instant logged so far to the file's
+    /// writer (encoded, and in the chunk being written: not necessarily on disk yet), and
+    /// returns the number of messages it has handed over, the file's setup included. The file
+    /// stays open for more.
+    pub fn sync(&mut self) -> Result<u64> {
+        self.send_batch()?;
+        let mut marker = self.back.try_recv().unwrap_or_default();
+        marker.used = 0;
+        marker.sync = true;
+        let sent = self.tx.as_ref().is_some_and(|tx| tx.send(marker).is_ok());
+        if !sent {
+            return Err(self.failure());
+        }
+        let n = self.synced.recv().map_err(|_| self.failure())?;
+        if self.failed.load(std::sync::atomic::Ordering::Acquire) {
+            return Err(self.failure());
+        }
+        Ok(n)
     }
 
     /// Waits for the writer, finishes the file (summary, indexes) and returns the number of

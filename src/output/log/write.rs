@@ -17,7 +17,7 @@ impl LogWriter {
         let buf = std::mem::take(&mut self.buf);
         let r = self.writer.write_to_known_channel(&header, &buf);
         self.buf = buf;
-        r.map_err(|e| self.io(e))
+        r.map_err(|e| mcap_error(&self.path, e))
     }
 
     pub(super) fn write_proto<M: Encode>(&mut self, channel: u16, t: f64, msg: &M) -> Result<()> {
@@ -156,6 +156,17 @@ impl LogWriter {
         scene: bool,
     ) -> Result<()> {
         let t = r.time;
+        // A chunk holds at most CHUNK_SPAN of logged time: what a killed run loses is the
+        // chunk being written (`kinetostat recover` reads the finished ones, and the cut one to
+        // its last complete block).
+        match self.chunk_start {
+            Some(t0) if t - t0 >= CHUNK_SPAN => {
+                self.writer.flush().map_err(|e| mcap_error(&self.path, e))?;
+                self.chunk_start = Some(t);
+            }
+            None => self.chunk_start = Some(t),
+            _ => {}
+        }
         if let Some(refit) = self.refit.as_mut().filter(|_| scene) {
             refit.bounds.grow(&refit.model, &r.link_poses);
         }
@@ -324,7 +335,9 @@ impl LogWriter {
 
     /// Finishes the file (summary, indexes) and returns the number of messages written.
     pub(super) fn finish(mut self) -> Result<u64> {
-        self.writer.finish().map_err(|e| log_error(&self.path, e))?;
+        self.writer
+            .finish()
+            .map_err(|e| mcap_error(&self.path, e))?;
         // The layout framed on where the run went, if it left the box the layout was made for.
         if let Some(mut refit) = self.refit.take()
             && (refit.bounds.min != refit.made_for.min || refit.bounds.max != refit.made_for.max)
