@@ -33,6 +33,7 @@ mod rapier_patch;
 mod readme_excerpts;
 mod recovery;
 mod reference_independence;
+mod reruns;
 mod rnea;
 mod robots;
 mod seed;
