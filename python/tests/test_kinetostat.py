@@ -288,17 +288,13 @@ def test_free_joints_carry_the_reference_motion():
 
 
 def test_a_lost_reference_leaves_nan_after_it(tmp_path):
-    """A light hinge with damping 5 (decay rate 3.7e4 1/s, beyond the explicit RK4's 2.8e3 1/s
-    at its 1 ms substep): the reference diverges and the run goes on. The report says from
-    when, the reference arrays keep the run's shape with NaN from that instant on, finite
-    before it, and the simulation's own arrays are finite throughout."""
+    """tests/data/stiff_hinge.urdf: damping 5 on a hinge of 1.1e-8 kg m^2 (a decay rate of
+    4.5e8 1/s, beyond what the explicit reference can follow): the reference gives up and the
+    run goes on. The report says from when, the reference arrays keep the run's shape with NaN
+    from that instant on, finite before it, and the simulation's own arrays are finite
+    throughout."""
     (tmp_path / "stiff_hinge.urdf").write_text(
-        """<robot name="stiff_hinge"><link name="world"/>
-  <joint name="hinge" type="continuous"><parent link="world"/><child link="arm"/>
-    <origin xyz="0 0 1"/><axis xyz="0 1 0"/><dynamics damping="5"/></joint>
-  <link name="arm"><inertial><origin xyz="0 0 -0.05"/><mass value="0.05"/>
-    <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>
-</robot>"""
+        (ROBOTS.parent / "tests" / "data" / "stiff_hinge.urdf").read_text()
     )
     toml = tmp_path / "stiff.toml"
     toml.write_text(

@@ -5,7 +5,8 @@
 //!   ([`crate::reference::rnea`]) on the laws' own q, q̇, q̈ at t (not the simulation's);
 //! * where some joints are free (effort-driven, passive, or mimic followers of free leaders),
 //!   an independent forward-dynamics integration ([`crate::reference::forward`]: the hybrid dynamics by
-//!   the composite-rigid-body mass matrix and a Newton–Euler bias, RK4, the same laws,
+//!   the composite-rigid-body mass matrix and a Newton–Euler bias, Dormand–Prince 5(4) with
+//!   step-size control, the same laws,
 //!   efforts, damping, loads, couplings and stops), and the Newton–Euler wrenches on *its*
 //!   motion. The run is then compared with the motion it should have, not only with the
 //!   wrenches its own motion needs: the free joints' position and velocity deviations are
@@ -41,7 +42,8 @@ pub enum ReferenceKind {
     ClosedForm,
     /// The recursive Newton–Euler algorithm on the model.
     Rnea,
-    /// Forward dynamics of the free joints (RK4), with Newton–Euler wrenches on that motion.
+    /// Forward dynamics of the free joints (Dormand–Prince 5(4)), with Newton–Euler wrenches
+    /// on that motion.
     ForwardDynamics,
     /// A closed chain: the closures' wrenches and every joint's by Newton–Euler passes on the
     /// run's loop motion, with no constraint Jacobian.
@@ -69,7 +71,7 @@ impl ReferenceKind {
             ReferenceKind::ClosedForm => "the seed arm's closed form (Lagrange + Newton-Euler)",
             ReferenceKind::Rnea => "recursive Newton-Euler on the model (independent of rapier)",
             ReferenceKind::ForwardDynamics => {
-                "forward dynamics of the free joints by RK4 (composite-rigid-body mass matrix, Newton-Euler bias, independent of rapier), with Newton-Euler wrenches on that motion"
+                "forward dynamics of the free joints by Dormand-Prince 5(4) with step-size control (composite-rigid-body mass matrix, Newton-Euler bias, independent of rapier), with Newton-Euler wrenches on that motion"
             }
             ReferenceKind::ClosedChain => {
                 "the closures' wrenches and every joint's by recursive Newton-Euler passes on the run's loop motion (unit closure wrenches give the loop's generalized forces; independent of rapier and of the simulation's constraint Jacobian)"
@@ -296,9 +298,9 @@ impl Reference {
         self.impact
     }
 
-    /// The Runge–Kutta substep of the forward-dynamics reference (s), where there is one.
-    pub fn substep(&self) -> Option<f64> {
-        self.forward.as_ref().map(|f| f.substep())
+    /// How the forward-dynamics reference's integration went, where there is one.
+    pub fn integration(&self) -> Option<crate::reference::forward::Integration> {
+        self.forward.as_ref().map(|f| f.integration())
     }
 
     /// The reference wrenches of the last instant computed.

@@ -534,7 +534,7 @@ pub fn simulate_with(
             convention: CONVENTION,
             times,
             reference: use_reference.then(|| reference.kind()),
-            reference_substep: reference.substep().filter(|_| use_reference),
+            reference_integration: reference.integration().filter(|_| use_reference),
             impact_steps_skipped: tracker.skipped(),
             max_error: use_reference.then(|| tracker.errors().to_vec()),
             reference_lost: lost,

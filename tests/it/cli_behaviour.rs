@@ -1,7 +1,7 @@
 //! Behaviours of the binary that users rely on, each against an independent value or a rule the
 //! README states: `inspect` on a real run file, `sweep --plot`, the logging options and their
 //! precedence over the scenario's `[log]` table, the default log path, the report's
-//! `max_error` / `impact_steps_skipped` / `reference_substep`, a run that diverges, the exit
+//! `max_error` / `impact_steps_skipped` / `reference_integration`, a run that diverges, the exit
 //! statuses, the inertia-policy conflict, and the defaults of `simulate ROBOT.urdf`.
 //!
 //! Every run writes only into its own temporary folder. The numbers of logged messages follow
@@ -421,7 +421,10 @@ fn max_error_in_the_report_and_in_json() {
     ));
     let v = json(&out);
     assert_eq!(v["reference"], "closed_form");
-    assert!(v.get("reference_substep").is_none(), "no RK4 in the seed");
+    assert!(
+        v.get("reference_integration").is_none(),
+        "no integration in the seed's reference"
+    );
     assert!(
         v.get("impact_steps_skipped").is_none(),
         "no stops in the seed"
@@ -460,11 +463,22 @@ fn max_error_in_the_report_and_in_json() {
     );
 
     // A free joint: robots/cart_pendulum.toml at its dt = 1e-4. The reference integrates the
-    // motion by RK4 with h = dt / ceil(dt / 1 ms) = 1e-4 s.
+    // motion by Dormand–Prince 5(4) to its tolerances, in steps no longer than dt.
     let sc = repo("robots/cart_pendulum.toml");
     let v = scenario_json(&dir.0, &sc);
     assert_eq!(v["reference"], "forward_dynamics");
-    assert_eq!(v["reference_substep"].as_f64(), Some(1e-4));
+    let i = &v["reference_integration"];
+    assert_eq!(i["method"], "Dormand–Prince 5(4)");
+    assert_eq!(
+        (i["rtol"].as_f64(), i["atol"].as_f64()),
+        (Some(1e-10), Some(1e-10))
+    );
+    let steps = v["steps"].as_u64().unwrap();
+    assert!(i["steps"].as_u64().unwrap() >= steps, "{i}");
+    assert!(
+        i["largest"].as_f64().unwrap() <= 1e-4 * (1.0 + 1e-12),
+        "{i}"
+    );
     let pivot = v["max_error"]
         .as_array()
         .unwrap()
@@ -486,7 +500,7 @@ fn max_error_in_the_report_and_in_json() {
         vel > 0.0 && vel <= CART_THETA_DOT_BOUND,
         "pivot velocity error {vel:e} rad/s"
     );
-    // With dt = 2.5e-3 (over the 1 ms RK4 cap) the substep is 2.5e-3 / 3.
+    // With dt = 2.5e-3 the steps still end on every instant.
     let out = ok(kinetostat(
         &dir.0,
         &[
@@ -500,8 +514,16 @@ fn max_error_in_the_report_and_in_json() {
             "-q",
         ],
     ));
-    let h = json(&out)["reference_substep"].as_f64().unwrap();
-    assert!((h - 2.5e-3 / 3.0).abs() <= 1e-18, "substep {h}");
+    let v = json(&out);
+    let i = &v["reference_integration"];
+    assert!(
+        i["largest"].as_f64().unwrap() <= 2.5e-3 * (1.0 + 1e-12),
+        "{i}"
+    );
+    assert!(
+        i["steps"].as_u64().unwrap() >= v["steps"].as_u64().unwrap(),
+        "{i}"
+    );
 }
 
 /// The cart-pendulum's swing error at dt = 1e-4: 200 times the 4.9e-9 rad measured against the
@@ -602,26 +624,16 @@ fn a_diverging_run_is_an_error_with_status_1() {
 }
 
 /// A run whose reference fails part-way goes to its end: status 0, a warning saying from when
-/// there is no reference and why (the light hinge with damping 5 of
-/// `forward_reference::a_reference_that_diverges_leaves_the_run_whole`: decay rate 3.7e4 1/s,
-/// far beyond the explicit RK4's 2.8e3 1/s at its 1 ms substep), the log closed and readable;
+/// there is no reference and why (tests/data/stiff_hinge.urdf, as
+/// `forward_reference::a_reference_too_stiff_to_follow_leaves_the_run_whole`: a decay rate of
+/// 4.5e8 1/s, beyond what the explicit reference can follow), the log closed and readable;
 /// `--check-reference` makes the same run exit with status 1 after writing everything.
 #[test]
 fn a_lost_reference_is_a_warning_unless_checked() {
     let dir = TempDir::new("cli-reference-lost");
-    let urdf = dir.0.join("stiff_hinge.urdf");
-    std::fs::write(
-        &urdf,
-        r#"<robot name="stiff_hinge">
-  <link name="world"/>
-  <joint name="hinge" type="continuous">
-    <parent link="world"/><child link="arm"/>
-    <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
-    <dynamics damping="5"/>
-  </joint>
-  <link name="arm"><inertial><origin xyz="0 0 -0.05"/><mass value="0.05"/>
-    <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>
-</robot>"#,
+    std::fs::copy(
+        repo("tests/data/stiff_hinge.urdf"),
+        dir.0.join("stiff_hinge.urdf"),
     )
     .unwrap();
     let sc = dir.0.join("stiff.toml");
@@ -644,7 +656,7 @@ fn a_lost_reference_is_a_warning_unless_checked() {
     let (stdout, err) = (text(&out.stdout), text(&out.stderr));
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(err.contains("no reference from t = "), "{err}");
-    assert!(err.contains("explicit RK4 integration diverged"), "{err}");
+    assert!(err.contains("too stiff"), "{err}");
     assert!(stdout.contains("no reference from t = "), "{stdout}");
     let inspected = kinetostat(&dir.0, &["inspect", log.to_str().unwrap()]);
     assert_eq!(

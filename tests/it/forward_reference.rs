@@ -1,12 +1,12 @@
 //! The forward-dynamics reference (src/reference/forward.rs) against values it does not compute itself:
-//! closed forms integrated here by a scalar RK4, the convergence order, energy from the URDF
-//! numbers, a stop's gravity torque, and a hand-reduced mimic pair.
+//! closed forms integrated here by a scalar RK4 or in closed form, the error control, energy
+//! from the URDF numbers, a stop's gravity torque, a hand-reduced mimic pair, stiff damping.
 
 use kinetostat::Error;
 use kinetostat::drive::motion::TimeFunction;
 use kinetostat::drive::scenario::{Drive, Scenario};
 use kinetostat::model::{JointKind, Model};
-use kinetostat::reference::forward::{ForwardReference, ForwardState, H_MAX};
+use kinetostat::reference::forward::{ATOL, ForwardReference, ForwardState, RTOL};
 use nalgebra::Vector3;
 
 const G: f64 = 9.81;
@@ -174,49 +174,63 @@ fn double_scenario(model: &Model, dt: f64, duration: f64) -> Scenario {
     sc
 }
 
-/// Joint positions of the double pendulum at t (the last state of a run to t).
-fn double_at(dt: f64, t: f64) -> Vec<f64> {
-    let model = double_pendulum();
-    let states = run(&model, &double_scenario(&model, dt, t));
-    states.last().unwrap().q.clone()
-}
-
+/// The error control: the same motion integrated between the instants of dt = 20 ms (steps
+/// of up to 20 ms would be allowed; the control takes what the tolerances do) and of
+/// dt = 0.25 ms agrees to the accumulated local errors. Each step's local error is within
+/// ATOL + RTOL |y| (~5e-10 for these angles and rates of a few rad/s); over the steps of 1 s,
+/// growing at most a few times in the double pendulum's swing, that is below 1e-9 a step.
 #[test]
-fn rk4_is_fourth_order() {
-    let t = 1.0;
-    let fine = double_at(1.25e-4, t);
-    let err = |q: &[f64]| {
-        q.iter()
-            .zip(&fine)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
+fn the_error_control_holds_the_motion() {
+    let model = double_pendulum();
+    let at = |dt: f64| {
+        let sc = double_scenario(&model, dt, 1.0);
+        let mut r = ForwardReference::new(&model, &sc).unwrap().unwrap();
+        let mut q = Vec::new();
+        for _ in 0..=sc.num_steps() {
+            q = r.advance(&model).unwrap().q.clone();
+        }
+        (q, r.integration())
     };
-    assert_eq!(H_MAX, 1e-3);
-    let e1 = err(&double_at(1e-3, t));
-    let e2 = err(&double_at(5e-4, t));
-    println!(
-        "RK4 error at h = 1 ms: {e1:.3e}, at 0.5 ms: {e2:.3e}, ratio {:.2}",
-        e1 / e2
+    let ((coarse, i), (fine, _)) = (at(0.02), at(2.5e-4));
+    let diff = coarse
+        .iter()
+        .zip(&fine)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("double pendulum at t = 1 s, dt = 20 ms against 0.25 ms: {diff:.3e} rad; {i:?}");
+    assert!(
+        diff <= 1e-9 * i.steps as f64,
+        "{diff:e} rad over {} steps",
+        i.steps
     );
-    assert!(e2 > 1e-12, "errors too small to measure an order: {e2:e}");
-    assert!(e1 / e2 >= 12.0, "ratio {}", e1 / e2);
+    assert!(
+        i.largest > 1e-3,
+        "the control lengthens the steps where it may: {i:?}"
+    );
+    assert_eq!((RTOL, ATOL), (1e-10, 1e-10));
 }
 
+/// What the report gives: the method and tolerances, and steps that never pass an instant of
+/// the run (at dt = 4 ms, 2.5 ms and 0.1 ms), at least one per step of the run.
 #[test]
-fn substeps_follow_h_max() {
+fn the_integration_is_reported() {
     let model = double_pendulum();
-    let r = ForwardReference::new(&model, &double_scenario(&model, 4e-3, 0.04))
-        .unwrap()
-        .unwrap();
-    assert!((r.substep() - 1e-3).abs() < 1e-15);
-    let r = ForwardReference::new(&model, &double_scenario(&model, 2.5e-3, 0.025))
-        .unwrap()
-        .unwrap();
-    assert!((r.substep() - 2.5e-3 / 3.0).abs() < 1e-15);
-    let r = ForwardReference::new(&model, &double_scenario(&model, 1e-4, 0.01))
-        .unwrap()
-        .unwrap();
-    assert!((r.substep() - 1e-4).abs() < 1e-18);
+    for (dt, duration) in [(4e-3, 0.04), (2.5e-3, 0.025), (1e-4, 0.01)] {
+        let sc = double_scenario(&model, dt, duration);
+        let mut r = ForwardReference::new(&model, &sc).unwrap().unwrap();
+        for _ in 0..=sc.num_steps() {
+            r.advance(&model).unwrap();
+        }
+        let i = r.integration();
+        assert_eq!(i.method, "Dormand–Prince 5(4)");
+        assert_eq!((i.rtol, i.atol), (RTOL, ATOL));
+        assert!(i.steps >= sc.num_steps() as u64, "dt = {dt}: {i:?}");
+        assert!(i.largest <= dt * (1.0 + 1e-12), "dt = {dt}: {i:?}");
+        assert!(
+            i.smallest > 0.0 && i.smallest <= i.largest,
+            "dt = {dt}: {i:?}"
+        );
+    }
 }
 
 /// Kinetic plus potential energy from the URDF numbers: link velocities by the forward
@@ -671,28 +685,77 @@ const WRIST_AGREEMENT: f64 = 2e-2;
 // ---------------------------------------------------------------------------------------------
 // A reference that fails part-way does not take the run with it.
 
-/// A light pendulum on a stiffly damped hinge: c = 5 N·m·s/rad over M = m l² + I =
-/// 0.05 · 0.05² + 1e-5 = 1.35e-4 kg·m² is a decay rate of 3.7e4 1/s, and the reference's
-/// explicit RK4 at its substep of 1 ms is stable only below 2.8e3 1/s: it diverges within a few
-/// steps. rapier's implicit damping does not, so the simulation's own results stand, and
-/// the run goes to its end with the report saying from when it has no reference and why.
+/// A rotor on a stiffly damped hinge, its axis along gravity (no gravity torque), driven by a
+/// constant effort τ: I θ̈ = τ − c θ̇, with c / I = 5 / 1.35e-4 = 3.7e4 1/s (the light
+/// pendulum's of issue 23, beyond the 2.8e3 1/s at which the former explicit RK4 at 1 ms was
+/// stable). From rest at θ0: θ̇ = (τ / c)(1 − e^{−ct/I}),
+/// θ = θ0 + (τ / c)(t − (I / c)(1 − e^{−ct/I})). The reference follows it within its
+/// tolerances: the velocity's error decays at c / I, so it stays at a step's local error (≤
+/// ATOL + RTOL |θ̇| ≈ 1e-10; 1e-9 asserted), and the position's adds at most one local error
+/// (~1e-10) a step.
 #[test]
-fn a_reference_that_diverges_leaves_the_run_whole() {
+fn a_stiffly_damped_rotor_matches_its_closed_form() {
+    let (i_axis, c, tau, q0) = (1.35e-4, 5.0, 0.1, 0.3);
     let urdf = format!(
-        r#"<robot name="stiff_hinge">
+        r#"<robot name="stiff_rotor">
   <link name="world"/>
   <joint name="hinge" type="continuous">
-    <parent link="world"/><child link="arm"/>
-    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <dynamics damping="5"/>
+    <parent link="world"/><child link="rotor"/>
+    <origin xyz="0 0 1" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <dynamics damping="{c}"/>
   </joint>
-  <link name="arm">{}</link>
+  <link name="rotor">{}</link>
 </robot>"#,
-        inertial(0.05, [0.0, 0.0, -0.05], 1e-5)
+        inertial(0.05, [0.0, 0.0, 0.0], i_axis)
     );
-    let model = Model::from_urdf_str(&urdf, "stiff_hinge").unwrap();
+    let model = Model::from_urdf_str(&urdf, "stiff_rotor").unwrap();
     let mut sc = Scenario::hold_still(&model, 1e-3, 0.5);
-    sc.set_drive(&model, "hinge", passive(1.0, 0.0)).unwrap();
+    sc.set_drive(
+        &model,
+        "hinge",
+        Drive::Effort {
+            effort: TimeFunction::constant(tau),
+            q0,
+            v0: 0.0,
+        },
+    )
+    .unwrap();
+    let mut r = ForwardReference::new(&model, &sc).unwrap().unwrap();
+    let (mut eq, mut ev) = (0.0f64, 0.0f64);
+    for _ in 0..=sc.num_steps() {
+        let s = r.advance(&model).unwrap();
+        let t = s.time;
+        let decay = 1.0 - (-c * t / i_axis).exp();
+        let (q, v) = (q0 + tau / c * (t - i_axis / c * decay), tau / c * decay);
+        eq = eq.max((s.q[0] - q).abs());
+        ev = ev.max((s.qd[0] - v).abs());
+    }
+    let i = r.integration();
+    println!("stiff rotor: {i:?}; largest errors {eq:.2e} rad, {ev:.2e} rad/s");
+    assert!(ev <= 1e-9, "{ev:e} rad/s");
+    assert!(
+        eq <= i.steps as f64 * 1e-10,
+        "{eq:e} rad over {} steps",
+        i.steps
+    );
+    // Stable steps, not vanishing ones: the explicit method's limit is about 3.3 / (c / I)
+    // = 9e-5 s, and the steps stay near it (not at 1e-7 s).
+    assert!(i.steps <= 20 * sc.num_steps() as u64, "{i:?}");
+}
+
+/// A pendulum far too stiff for an explicit integrator (tests/data/stiff_hinge.urdf: damping 5
+/// N·m·s/rad on 1.1e-8 kg·m², a decay rate of 4.5e8 1/s: steps of ~7e-9 s, 1.4e5 of them a
+/// millisecond): the reference gives up at the first step, past its budget of 10,000 attempts
+/// an instant, and says why. rapier's implicit damping does not need the short step, so the
+/// simulation's own results stand, and the run goes to its end with the report saying from when
+/// it has no reference and why.
+#[test]
+fn a_reference_too_stiff_to_follow_leaves_the_run_whole() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/stiff_hinge.urdf");
+    let model = Model::from_urdf_file(path).unwrap();
+    let (m, l, c, q0) = (1e-4, 0.01, 5.0, 1.0);
+    let mut sc = Scenario::hold_still(&model, 1e-3, 0.5);
+    sc.set_drive(&model, "hinge", passive(q0, 0.0)).unwrap();
     let report = kinetostat::run::simulate(std::sync::Arc::new(model), sc, &[]).unwrap();
     assert_eq!(report.steps, 500);
     let lost = report
@@ -700,25 +763,68 @@ fn a_reference_that_diverges_leaves_the_run_whole() {
         .as_ref()
         .expect("the explicit reference cannot follow this damping");
     assert!(lost.step > 0 && lost.step < 50, "{lost:?}");
-    assert!(
-        lost.cause.contains("explicit RK4 integration diverged"),
-        "{lost:?}"
-    );
+    assert!(lost.cause.contains("too stiff"), "{lost:?}");
     // The simulation itself: the hinge creeps down under its damping, the released energy
     // mgl(cos q − cos q0) taken out by c q̇², never faster than gravity's torque allows:
-    // |q̇| ≤ m g l sin q0 / c = 4.1e-3 rad/s once the transient (3e-5 s) is over.
+    // |q̇| ≤ m g l sin q0 / c once the transient (2e-9 s) is over.
     let end = report.times.last().unwrap();
     let q = end.joints[0].position;
     let v = end.joints[0].velocity;
+    let creep = m * 9.81 * l * q0.sin() / c;
     assert!(q.is_finite() && v.is_finite());
-    assert!(
-        v.abs() <= 0.05 * 9.81 * 0.05 * 1.0f64.sin() / 5.0 * 1.01,
-        "{v}"
-    );
-    assert!(q < 1.0 && q > 1.0 - 0.5 * 4.2e-3, "{q}");
+    assert!(v.abs() <= creep * 1.01, "{v}");
+    assert!(q < q0 && q > q0 - 0.5 * creep * 1.01, "{q}");
     // The table says it, and the JSON carries it.
     let table = report.to_table();
     assert!(table.contains("no reference from t ="), "{table}");
     let json = serde_json::to_value(&report).unwrap();
     assert_eq!(json["reference_lost"]["step"], lost.step);
+}
+
+/// The xArm7 of issue 23 (tests/data/xarm7: example-robot-data's model, joints 1–3 prescribed
+/// at constant velocity, the wrist passive on its URDF damping of 5 and 2 N·m·s/rad, a (1, −2,
+/// 3) N load at link_eef). The former explicit RK4 at 1 ms diverged within its first steps;
+/// the error-controlled reference runs to the end, and the simulation converges to it at
+/// first order: halving dt halves every wrist joint's largest position deviation (semi-implicit
+/// Euler's O(dt); 2.00 measured for joint 4).
+#[test]
+fn the_xarm7_wrist_has_its_reference_and_converges_to_it() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/xarm7/xarm7_wrist_free.toml"
+    );
+    let deviations = |dt: f64| {
+        let f =
+            kinetostat::run::scenario_file::ScenarioFile::read(std::path::Path::new(path)).unwrap();
+        let mut sc = f.scenario;
+        sc.dt = dt;
+        sc.duration = 0.5;
+        let report = kinetostat::run::simulate(std::sync::Arc::new(f.model), sc, &[]).unwrap();
+        assert!(
+            report.reference_lost.is_none(),
+            "{:?}",
+            report.reference_lost
+        );
+        let errors = report.max_error.expect("a reference");
+        ["joint4", "joint5", "joint6", "joint7"].map(|j| {
+            errors
+                .iter()
+                .find(|e| e.name == j)
+                .and_then(|e| e.position)
+                .expect("a free joint's position deviation")
+        })
+    };
+    let (a, b) = (deviations(1e-3), deviations(5e-4));
+    for (j, (ea, eb)) in a.iter().zip(&b).enumerate() {
+        let ratio = ea / eb;
+        println!(
+            "joint{}: {ea:.3e} rad at 1 ms, {eb:.3e} at 0.5 ms: {ratio:.2}",
+            j + 4
+        );
+        assert!(
+            (1.7..=2.3).contains(&ratio),
+            "joint{}: ratio {ratio}",
+            j + 4
+        );
+    }
 }

@@ -235,9 +235,10 @@ pub struct RunReport {
     /// stop took an impact there (the position errors keep every instant).
     #[serde(skip_serializing_if = "is_zero")]
     pub impact_steps_skipped: usize,
-    /// The Runge–Kutta substep (s) of the forward-dynamics reference, where the run has one.
+    /// How the forward-dynamics reference integrated the motion (its method, the tolerances
+    /// it held each step's local error to, its steps), where the run has one.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub reference_substep: Option<f64>,
+    pub reference_integration: Option<crate::reference::forward::Integration>,
     /// Max errors against the analytic solution over every step, where one exists.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_error: Option<Vec<JointError>>,
@@ -512,10 +513,17 @@ impl RunReport {
                 "\nlargest |simulated - reference| over {covered}; reference: {}.\n  Relative to the largest magnitude over the run of the actuation, and of any force or\n  torque component of that joint (a millionth of the joint's largest load where the\n  reference is zero throughout; for a free joint, whose actuation may be near zero, the\n  actuation's error is relative to the joint's largest load):",
                 self.reference.map(|r| r.describe()).unwrap_or("none")
             );
-            if let Some(h) = self.reference_substep.map(unsigned_zero) {
+            if let Some(i) = &self.reference_integration {
                 let _ = writeln!(
                     s,
-                    "  The reference integrates the motion (RK4, substep {h} s); position and velocity are\n  the largest absolute deviations of the simulated motion from it (rad or m, rad/s or m/s)."
+                    "  The reference integrates the motion ({}, each step's local error within {:e} relative\n  and {:e} absolute: {} steps of {} s to {} s, {} rejected); position and velocity are the\n  largest absolute deviations of the simulated motion from it (rad or m, rad/s or m/s).",
+                    i.method,
+                    i.rtol,
+                    i.atol,
+                    i.steps,
+                    short(i.smallest.min(i.largest)),
+                    short(i.largest),
+                    i.rejected
                 );
             }
             if self.impact_steps_skipped > 0 {

@@ -261,14 +261,24 @@ impl ForwardReference {
             rhs: vec![0.0; nc],
             step: 0,
         };
-        let k = ((scenario.dt / H_MAX - 1e-9).ceil() as usize).max(1);
         let zeros = vec![0.0; nc];
         Ok(Some(ForwardReference {
             dy,
             coords,
             grid: crate::drive::time::TimeGrid::new(scenario.dt),
-            h: scenario.dt / k as f64,
-            k,
+            dt: scenario.dt,
+            h_next: scenario.dt.min(H_MAX),
+            stats: Integration {
+                method: "Dormand–Prince 5(4)",
+                rtol: RTOL,
+                atol: ATOL,
+                steps: 0,
+                rejected: 0,
+                smallest: f64::INFINITY,
+                largest: 0.0,
+                attempts: 0,
+            },
+            budget: ATTEMPTS_PER_INSTANT,
             started: false,
             t: 0.0,
             x,
@@ -279,8 +289,8 @@ impl ForwardReference {
             tol: zeros.clone(),
             sx: zeros.clone(),
             sv: zeros.clone(),
-            dx: [zeros.clone(), zeros.clone(), zeros.clone()],
-            dv: [zeros.clone(), zeros.clone(), zeros.clone()],
+            dx: std::array::from_fn(|_| zeros.clone()),
+            dv: std::array::from_fn(|_| zeros.clone()),
             xt: zeros.clone(),
             vt: zeros.clone(),
             acct: zeros.clone(),

@@ -415,14 +415,12 @@ impl Dynamics {
                 let finite = x.iter().chain(v).all(|e| e.is_finite())
                     && self.a[..nc * nc].iter().all(|e| e.is_finite());
                 let message = if finite {
-                    "in the forward-dynamics reference (RK4, no rapier) the mass matrix of the \
-                     free joints is not positive definite"
+                    "in the forward-dynamics reference (no rapier) the mass matrix of the free \
+                     joints is not positive definite"
                         .to_string()
                 } else {
-                    "the forward-dynamics reference's explicit RK4 integration diverged (its \
-                     state is no longer finite): its substep is too long for the free joints' \
-                     fastest dynamics, such as stiff joint damping on light links; the \
-                     simulation's own integration is not affected"
+                    "the forward-dynamics reference's integration diverged (its state is no \
+                     longer finite); the simulation's own integration is not affected"
                         .to_string()
                 };
                 return Err(Error::Diverged {

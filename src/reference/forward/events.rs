@@ -59,7 +59,7 @@ impl ForwardReference {
             return Err(Error::Diverged {
                 step: self.dy.step,
                 time: self.t,
-                message: "in the forward-dynamics reference (RK4, no rapier) the mass matrix of \
+                message: "in the forward-dynamics reference (no rapier) the mass matrix of \
                           the free joints is not positive definite at a stop impact"
                     .to_string(),
             });
@@ -90,7 +90,7 @@ impl ForwardReference {
                 return Err(Error::Diverged {
                     step: self.dy.step,
                     time: self.t,
-                    message: "in the forward-dynamics reference (RK4, no rapier) the stops' \
+                    message: "in the forward-dynamics reference (no rapier) the stops' \
                               impact matrix is singular"
                         .to_string(),
                 });

@@ -1,35 +1,80 @@
-//! The Runge–Kutta integration: one RK4 attempt over a substep, and the substep that bisects
-//! its length to the first stop event within it (see [`super`], "Joint stops").
+//! The Runge–Kutta integration: one Dormand–Prince 5(4) attempt over a step with its error
+//! estimate, the step-size control to [`RTOL`] and [`ATOL`], and the bisection of a step to
+//! the first stop event within it (see [`super`], "Joint stops").
 
 use super::*;
 use crate::error::Result;
 use crate::model::Model;
 
+/// Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, Table II.5.2): the stage
+/// times, the stages' coefficients (row i for stage i + 2), the fifth-order weights (also the
+/// last stage's row: the new state's derivative is the next step's first stage) and the
+/// difference to the embedded fourth-order weights.
+const C: [f64; 6] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 5] = [
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+];
+const B: [f64; 6] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+];
+/// b − b̂ for the six stages and the seventh (the new state's derivative).
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
 impl ForwardReference {
-    /// One RK4 step from the current state to `t_end` into the trial (`xt`, `vt`) and the
-    /// dynamics there (`acct`, `lamt`, `tolt`).
-    fn attempt(&mut self, model: &Model, t_end: f64) -> Result<()> {
+    /// One Dormand–Prince step from the current state to `t_end` into the trial (`xt`, `vt`)
+    /// and the dynamics there (`acct`, `lamt`, `tolt`); returns the error estimate relative
+    /// to the tolerances (≤ 1 is within them; infinite where a stage left the finite numbers).
+    fn attempt(&mut self, model: &Model, t_end: f64) -> Result<f64> {
         let nc = self.x.len();
         let tau = t_end - self.t;
-        let half = self.t + 0.5 * tau;
-        // Stages 2, 3, 4: (state offset along the previous stage's slope, time).
-        for s in 0..3 {
-            let (f, ts) = if s == 2 {
-                (tau, t_end)
-            } else {
-                (0.5 * tau, half)
-            };
+        // Stages 2 to 6; stage 1 is the current state's (v, acc).
+        for s in 0..5 {
+            let ts = self.t + C[s] * tau;
             for c in 0..nc {
-                let (dq, dv) = if s == 0 {
-                    (self.v[c], self.acc[c])
-                } else {
-                    (self.dx[s - 1][c], self.dv[s - 1][c])
-                };
-                self.sx[c] = self.x[c] + f * dq;
-                self.sv[c] = self.v[c] + f * dv;
+                let (mut dq, mut dv) = (A[s][0] * self.v[c], A[s][0] * self.acc[c]);
+                for (j, a) in A[s].iter().enumerate().take(s + 1).skip(1) {
+                    dq += a * self.dx[j - 1][c];
+                    dv += a * self.dv[j - 1][c];
+                }
+                self.sx[c] = self.x[c] + tau * dq;
+                self.sv[c] = self.v[c] + tau * dv;
+            }
+            if !self.sx.iter().chain(&self.sv).all(|e| e.is_finite()) {
+                return Ok(f64::INFINITY);
             }
             self.dx[s].copy_from_slice(&self.sv);
-            self.dy.eval(
+            let ok = self.dy.eval(
                 model,
                 ts,
                 &self.sx,
@@ -38,21 +83,34 @@ impl ForwardReference {
                 &mut self.dv[s],
                 &mut self.lamt,
                 &mut self.tolt,
-            )?;
+            );
+            if ok.is_err() || !self.dv[s].iter().all(|e| e.is_finite()) {
+                // A stage that ran away (a step far too long for stiff damping) is a rejected
+                // step; a mass matrix that is not positive definite at finite numbers is not.
+                if self.sx.iter().chain(&self.sv).all(|e| e.abs() < 1e150) {
+                    ok?;
+                }
+                return Ok(f64::INFINITY);
+            }
         }
-        let w = tau / 6.0;
         for c in 0..nc {
             if self.locked[c] != 0 {
                 self.xt[c] = self.x[c];
                 self.vt[c] = 0.0;
                 continue;
             }
-            self.xt[c] = self.x[c]
-                + w * (self.v[c] + 2.0 * self.dx[0][c] + 2.0 * self.dx[1][c] + self.dx[2][c]);
-            self.vt[c] = self.v[c]
-                + w * (self.acc[c] + 2.0 * self.dv[0][c] + 2.0 * self.dv[1][c] + self.dv[2][c]);
+            let (mut dq, mut dv) = (B[0] * self.v[c], B[0] * self.acc[c]);
+            for (j, b) in B.iter().enumerate().skip(1) {
+                dq += b * self.dx[j - 1][c];
+                dv += b * self.dv[j - 1][c];
+            }
+            self.xt[c] = self.x[c] + tau * dq;
+            self.vt[c] = self.v[c] + tau * dv;
         }
-        self.dy.eval(
+        if !self.xt.iter().chain(&self.vt).all(|e| e.is_finite()) {
+            return Ok(f64::INFINITY);
+        }
+        let ok = self.dy.eval(
             model,
             t_end,
             &self.xt,
@@ -61,7 +119,83 @@ impl ForwardReference {
             &mut self.acct,
             &mut self.lamt,
             &mut self.tolt,
-        )
+        );
+        if ok.is_err() || !self.acct.iter().all(|e| e.is_finite()) {
+            if self.xt.iter().chain(&self.vt).all(|e| e.abs() < 1e150) {
+                ok?;
+            }
+            return Ok(f64::INFINITY);
+        }
+        // The error estimate: the fifth- and fourth-order solutions' difference, in the
+        // root mean square of each coordinate's position and velocity against its tolerance.
+        let (mut sum, mut n) = (0.0, 0usize);
+        for c in 0..nc {
+            if self.locked[c] != 0 {
+                continue;
+            }
+            let (mut eq, mut ev) = (E[0] * self.v[c], E[0] * self.acc[c]);
+            for (j, e) in E.iter().enumerate().take(6).skip(1) {
+                eq += e * self.dx[j - 1][c];
+                ev += e * self.dv[j - 1][c];
+            }
+            eq += E[6] * self.vt[c];
+            ev += E[6] * self.acct[c];
+            let sq = ATOL + RTOL * self.x[c].abs().max(self.xt[c].abs());
+            let sv = ATOL + RTOL * self.v[c].abs().max(self.vt[c].abs());
+            sum += (tau * eq / sq).powi(2) + (tau * ev / sv).powi(2);
+            n += 2;
+        }
+        let err = if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
+        Ok(if err.is_finite() { err } else { f64::INFINITY })
+    }
+
+    /// A step from the current state to at most `t_end` within the tolerances: the trial of
+    /// the longest step the control allows (the last step's proposal, stretched to `t_end`
+    /// when it falls just short of it), shortened until its error estimate is within them.
+    /// Returns the trial's end.
+    fn controlled(&mut self, model: &Model, t_end: f64) -> Result<f64> {
+        let remaining = t_end - self.t;
+        let mut h = self.h_next.min(remaining);
+        if remaining <= 1.01 * h {
+            h = remaining;
+        }
+        loop {
+            let end = if h >= remaining { t_end } else { self.t + h };
+            let err = self.attempt(model, end)?;
+            self.stats.attempts += 1;
+            if err <= 1.0 {
+                let grow = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                };
+                // A step cut short by the grid keeps the proposal it had.
+                self.h_next = if end == t_end && h < self.h_next {
+                    self.h_next.max(h * grow)
+                } else {
+                    h * grow
+                };
+                self.stats.steps += 1;
+                self.stats.smallest = self.stats.smallest.min(end - self.t);
+                self.stats.largest = self.stats.largest.max(end - self.t);
+                return Ok(end);
+            }
+            self.stats.rejected += 1;
+            h *= if err.is_finite() {
+                (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
+            } else {
+                0.1
+            };
+            if h <= MIN_STEP_FRACTION * self.dt || self.stats.attempts > self.budget {
+                return Err(Error::Diverged {
+                    step: self.dy.step,
+                    time: self.t,
+                    message: format!(
+                        "the forward-dynamics reference (Dormand–Prince 5(4), no rapier) cannot keep its error within its tolerance (relative {RTOL:e}, absolute {ATOL:e}) with steps of {h:.3e} s or more: the free joints' dynamics are too stiff for an explicit integrator here (such as joint damping far beyond what a light link's inertia can follow); the simulation's own integration is not affected"
+                    ),
+                });
+            }
+        }
     }
 
     /// Whether the trial crosses a bound or asks a stop to pull.
@@ -76,23 +210,25 @@ impl ForwardReference {
         })
     }
 
-    /// Integrates the current state to `t_end`, locating and applying every stop event.
+    /// Integrates the current state to `t_end` in controlled steps, locating and applying
+    /// every stop event.
     pub(super) fn substep_to(&mut self, model: &Model, t_end: f64) -> Result<()> {
         let mut events = 0;
         while self.t < t_end {
-            self.attempt(model, t_end)?;
+            let end = self.controlled(model, t_end)?;
             if !self.trial_has_event() {
-                self.accept_trial(t_end);
-                return Ok(());
+                self.accept_trial(end);
+                continue;
             }
             if events >= MAX_EVENTS_PER_SUBSTEP {
-                self.accept_trial(t_end);
+                self.accept_trial(end);
                 self.apply_events(model)?;
-                return Ok(());
+                continue;
             }
             events += 1;
-            // Bisection: no event up to `lo`, an event by `hi` (whose trial is kept in *b).
-            let (mut lo, mut hi) = (self.t, t_end);
+            // Bisection: no event up to `lo`, an event by `hi` (whose trial is kept in *b); a
+            // shorter step than the controlled one is within the tolerances too.
+            let (mut lo, mut hi) = (self.t, end);
             self.keep_trial();
             for _ in 0..MAX_HALVINGS {
                 if hi - lo <= EVENT_TIME_TOL {

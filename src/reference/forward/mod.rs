@@ -44,14 +44,19 @@
 //!
 //! # Order and step
 //!
-//! Classic fourth-order Runge–Kutta on `(q_i, q̇_i)`, from `t_n = n·dt` to `t_{n+1}` in `k`
-//! equal substeps `h = dt / k`, `k = ceil(dt / H_MAX)`, with [`H_MAX`] = 1 ms; the prescribed
-//! joints, efforts and loads are evaluated from their laws at every stage time. Its global
-//! error is `O(h⁴)`: for the robots here (natural frequencies of a few rad/s to a few tens,
-//! `ω h ≲ 0.05`) that is ~1e-8 of the motion or less after seconds, against the simulation's
-//! first-order `O(dt)` error of ~1e-3 at the same step, so the reference's own error is
-//! negligible in the comparison. The accelerations reported are those of the dynamics at `t_n`
-//! (not finite differences).
+//! Dormand–Prince 5(4) on `(q_i, q̇_i)` (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.5),
+//! from instant to instant of the run in steps that end on every instant: each step's error is
+//! estimated by the embedded fourth-order solution and held, in the root mean square over the
+//! coordinates' positions and velocities, within [`ATOL`] + [`RTOL`] |y| (both 1e-10); a step
+//! beyond it is shortened, and the next one's length follows from the estimate (the standard
+//! controller, 0.9 err^(−1/5), within 0.2× and 5×). The first step tried is min(dt, [`H_MAX`]).
+//! The fifth-order solution is kept (local extrapolation) and its last stage is the next
+//! step's first. The prescribed joints, efforts and loads are evaluated from their laws at every
+//! stage time. Stiff damping on light links limits the step to the method's stability (about
+//! 3.3 over the fastest decay rate), which the control finds by itself; a dynamics that needs
+//! steps under a millionth of dt, or more than 10,000 attempts between two instants, is beyond
+//! the reference, which then fails with that cause (the run goes on without it). The
+//! accelerations reported are those of the dynamics at `t_n` (not finite differences).
 //!
 //! # Actuators
 //!
@@ -106,8 +111,42 @@ use nalgebra::{Matrix3, Vector3};
 type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
 
-/// The longest Runge–Kutta substep (s): `dt` is split into `ceil(dt / H_MAX)` equal substeps.
+/// The longest Runge–Kutta step (s), and the first one tried.
 pub const H_MAX: f64 = 1e-3;
+/// The integration's tolerances on each coordinate's local error per step: relative to its
+/// position and velocity, and absolute (rad or m, rad/s or m/s).
+pub const RTOL: f64 = 1e-10;
+/// See [`RTOL`].
+pub const ATOL: f64 = 1e-10;
+/// A step shorter than this fraction of `dt`, or more than [`ATTEMPTS_PER_INSTANT`] attempts
+/// between two instants, is a dynamics too stiff for the reference: it fails there (the run
+/// goes on without it).
+const MIN_STEP_FRACTION: f64 = 1e-6;
+/// See [`MIN_STEP_FRACTION`].
+const ATTEMPTS_PER_INSTANT: u64 = 10_000;
+
+/// How the reference's integration went, for the report.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Integration {
+    /// The method.
+    pub method: &'static str,
+    /// The tolerances of the local error per step ([`RTOL`], [`ATOL`]).
+    pub rtol: f64,
+    /// See `rtol`.
+    pub atol: f64,
+    /// Steps taken (accepted) and rejected (the error estimate above the tolerances).
+    pub steps: u64,
+    /// See `steps`.
+    pub rejected: u64,
+    /// The shortest and the longest step taken (s); the shortest may be one cut by a stop
+    /// event or an instant of the run.
+    pub smallest: f64,
+    /// See `smallest`.
+    pub largest: f64,
+    /// Attempts (accepted, rejected) so far.
+    #[serde(skip)]
+    attempts: u64,
+}
 
 /// The crossing time of a stop event is located to this (s).
 const EVENT_TIME_TOL: f64 = 1e-12;
@@ -182,8 +221,12 @@ pub struct ForwardReference {
     coords: Vec<Coord>,
     /// The run's instants, as the simulation has them.
     grid: crate::drive::time::TimeGrid,
-    h: f64,
-    k: usize,
+    dt: f64,
+    /// The step the control proposes next.
+    h_next: f64,
+    stats: Integration,
+    /// The attempts allowed up to the current instant.
+    budget: u64,
     started: bool,
     /// The time of the current state.
     t: f64,
@@ -195,11 +238,11 @@ pub struct ForwardReference {
     acc: Vec<f64>,
     lam: Vec<f64>,
     tol: Vec<f64>,
-    // Runge–Kutta stages.
+    // Runge–Kutta stages 2 to 6: their state, and their derivatives (velocity, acceleration).
     sx: Vec<f64>,
     sv: Vec<f64>,
-    dx: [Vec<f64>; 3],
-    dv: [Vec<f64>; 3],
+    dx: [Vec<f64>; 5],
+    dv: [Vec<f64>; 5],
     // The trial end of an attempt, and the earliest trial with an event of a bisection.
     xt: Vec<f64>,
     vt: Vec<f64>,
@@ -220,9 +263,9 @@ pub struct ForwardReference {
 }
 
 impl ForwardReference {
-    /// The Runge–Kutta substep `h` (s).
-    pub fn substep(&self) -> f64 {
-        self.h
+    /// How the integration went up to the current instant.
+    pub fn integration(&self) -> Integration {
+        self.stats
     }
 
     /// The state at `t_0` on the first call, then `t_1`, `t_2`, ...
@@ -259,15 +302,8 @@ impl ForwardReference {
         }
         let step = self.state.step + 1;
         self.dy.step = step;
-        let t0 = self.grid.at(step - 1);
-        for s in 0..self.k {
-            let t_end = if s + 1 == self.k {
-                self.grid.at(step)
-            } else {
-                t0 + (s + 1) as f64 * self.h
-            };
-            self.substep_to(model, t_end)?;
-        }
+        self.budget = self.stats.attempts + ATTEMPTS_PER_INSTANT;
+        self.substep_to(model, self.grid.at(step))?;
         self.check_finite(model, step)?;
         self.output(model, step)?;
         Ok(&self.state)
@@ -296,7 +332,7 @@ impl ForwardReference {
                     step,
                     time: self.t,
                     message: format!(
-                        "in the forward-dynamics reference (RK4, no rapier) joint \"{}\" has a \
+                        "in the forward-dynamics reference (Dormand–Prince 5(4), no rapier) joint \"{}\" has a \
                          non-finite state (q = {x}, q̇ = {v}, q̈ = {a} of its coordinate)",
                         model.joints[f.joint].name
                     ),
