@@ -20,6 +20,7 @@ mod forward_dynamics;
 mod forward_reference;
 mod free_chains;
 mod fuzz;
+mod generated;
 mod hybrid;
 mod hybrid_ur5;
 mod layers;
