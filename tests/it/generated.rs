@@ -7,7 +7,9 @@
 //!
 //! The property: every case either ends with an error whose message says what is wrong, or
 //! runs to its end with every number of its report finite (its JSON has no null); it never
-//! panics. Where they apply, the invariants:
+//! panics. One case in ten runs by the command line too, with a run file (random compression
+//! and rate): its `--json` finite, and every floating-point field of every message in the
+//! file, decoded by the file's own schemas, finite. Where they apply, the invariants:
 //! * every movable joint prescribed by smooth laws: the run matches its recursive Newton–Euler
 //!   reference to 1e-9 of each joint's largest load (both sides are the same mechanics to
 //!   rounding). A law by pieces is left out: at its knot the acceleration jumps, the run takes
@@ -222,7 +224,13 @@ struct Drives {
 }
 
 /// A random scenario on `joints`: the TOML text (and a CSV table beside it, in `dir`).
-fn scenario(rng: &mut Rng, joints: &[JointSpec], dir: &std::path::Path, d: &mut Drives) -> String {
+fn scenario(
+    rng: &mut Rng,
+    joints: &[JointSpec],
+    dir: &std::path::Path,
+    d: &mut Drives,
+    log: bool,
+) -> String {
     let dt = [1e-3, 5e-4, 2e-3][rng.below(3)];
     let steps = 20 + rng.below(180);
     let duration = steps as f64 * dt;
@@ -360,8 +368,60 @@ fn scenario(rng: &mut Rng, joints: &[JointSpec], dir: &std::path::Path, d: &mut 
             );
         }
     }
-    s.push_str("[log]\nenabled = false\n");
+    if log {
+        let _ = writeln!(
+            s,
+            "[log]\nout = \"case.mcap\"\nmeshes = false\ncompression = \"{}\"\nhz = {}",
+            ["zstd", "lz4", "none"][rng.below(3)],
+            [1000.0, 250.0, 100.0][rng.below(3)]
+        );
+    } else {
+        s.push_str("[log]\nenabled = false\n");
+    }
     s
+}
+
+/// Every floating-point field of a decoded message, at any depth, is finite.
+fn finite_fields(m: &prost_reflect::DynamicMessage, at: &str) {
+    use prost_reflect::{ReflectMessage, Value};
+    fn value(v: &Value, at: &str) {
+        match v {
+            Value::F64(x) => assert!(x.is_finite(), "{at}: {x}"),
+            Value::F32(x) => assert!(x.is_finite(), "{at}: {x}"),
+            Value::Message(m) => finite_fields(m, at),
+            Value::List(l) => l.iter().for_each(|x| value(x, at)),
+            _ => {}
+        }
+    }
+    for (f, v) in m.fields() {
+        value(v, &format!("{at}.{}", f.name()));
+    }
+    let _ = m.descriptor();
+}
+
+/// The run file of a case run by the command line: finished (a summary), and every number in
+/// every message finite.
+fn check_run_file(path: &std::path::Path, what: &dyn Fn() -> String) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{e}\n{}", what()));
+    let summary = mcap::Summary::read(&bytes)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| panic!("an unfinished run file\n{}", what()));
+    let mut pools = std::collections::BTreeMap::new();
+    for (id, sch) in &summary.schemas {
+        let pool = prost_reflect::DescriptorPool::decode(&sch.data[..]).unwrap();
+        pools.insert(*id, pool.get_message_by_name(&sch.name).unwrap());
+    }
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let Some(schema) = &m.channel.schema else {
+            continue;
+        };
+        let desc = &pools[&schema.id];
+        let msg = prost_reflect::DynamicMessage::decode(desc.clone(), &m.data[..])
+            .unwrap_or_else(|e| panic!("{}: {e}\n{}", m.channel.topic, what()));
+        finite_fields(&msg, &m.channel.topic);
+    }
 }
 
 /// The paths of every null in a JSON value (a number that was not finite, serialised).
@@ -393,6 +453,7 @@ struct Tally {
     all_passive: usize,
     reference_lost: usize,
     links: usize,
+    by_cli: usize,
     /// Each kind of error met (its message with the numbers left out), and how often.
     errors: std::collections::BTreeMap<String, usize>,
 }
@@ -410,7 +471,9 @@ fn case(seed: u64, dir: &std::path::Path, tally: &mut Tally) {
     let (urdf, joints) = robot(&mut rng, n);
     let mut d = Drives::default();
     std::fs::write(dir.join("robot.urdf"), &urdf).unwrap();
-    let toml = scenario(&mut rng, &joints, dir, &mut d);
+    // One case in ten also goes through the command line, with a run file.
+    let by_cli = rng.chance(0.1);
+    let toml = scenario(&mut rng, &joints, dir, &mut d, by_cli);
     let path = dir.join("case.toml");
     std::fs::write(&path, &toml).unwrap();
     let what = || format!("case {seed:#x}:\n{urdf}\n{toml}");
@@ -451,6 +514,22 @@ fn case(seed: u64, dir: &std::path::Path, tally: &mut Tally) {
         Ok(Ok(x)) => x,
     };
     tally.finished += 1;
+    if by_cli {
+        tally.by_cli += 1;
+        let _ = std::fs::remove_file(dir.join("case.mcap"));
+        let out = crate::common::cli::kinetostat(
+            dir,
+            &["simulate", "--scenario", "case.toml", "--json", "-q"],
+        );
+        let err = crate::common::cli::text(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{err}\n{}", what());
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{e}\n{}", what()));
+        let mut bad = Vec::new();
+        nulls(&v, "--json", &mut bad);
+        assert!(bad.is_empty(), "non-finite numbers at {bad:?}\n{}", what());
+        check_run_file(&dir.join("case.mcap"), &what);
+    }
     let json = serde_json::to_value(&report).unwrap();
     let mut bad = Vec::new();
     nulls(&json, "report", &mut bad);
@@ -557,6 +636,7 @@ fn random_legal_scenarios_end_finite_or_in_a_clear_error() {
         t.all_passive += x.all_passive;
         t.reference_lost += x.reference_lost;
         t.links += x.links;
+        t.by_cli += x.by_cli;
         for (k, n) in x.errors {
             *t.errors.entry(k).or_default() += n;
         }
