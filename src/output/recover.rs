@@ -239,6 +239,12 @@ pub fn recover(input: &Path, output: &Path) -> Result<Recovered> {
         path: input.to_path_buf(),
         source,
     })?;
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(Error::ReadLog {
+            path: input.to_path_buf(),
+            message: "it is not an MCAP file (it does not begin with MCAP's magic bytes): recover reads the .mcap files simulate writes".into(),
+        });
+    }
     let same = match (input.canonicalize(), output.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,
@@ -256,13 +262,22 @@ pub fn recover(input: &Path, output: &Path) -> Result<Recovered> {
         path: output.to_path_buf(),
         message: m,
     };
-    // The chunks' compression, known before the first record is written again.
-    let compression = scan(&bytes, &mut |_| Ok(()))
-        .map_err(|e| Error::ReadLog {
+    // The chunks' compression, known before the first record is written again; a file with
+    // no message to keep is not written again.
+    let first = scan(&bytes, &mut |_| Ok(()))?;
+    if first.messages == 0 {
+        return Err(Error::ReadLog {
             path: input.to_path_buf(),
-            message: e.to_string(),
-        })?
-        .compression;
+            message: format!(
+                "no message can be read from it, so there is nothing to recover ({})",
+                first
+                    .cut
+                    .as_deref()
+                    .unwrap_or("its data section holds none")
+            ),
+        });
+    }
+    let compression = first.compression;
     let file =
         std::fs::File::create(output).map_err(|e| bad(format!("cannot create the file: {e}")))?;
     let mut writer: Option<mcap::Writer<std::io::BufWriter<std::fs::File>>> = None;

@@ -523,8 +523,8 @@ fn case(seed: u64, dir: &std::path::Path, tally: &mut Tally) {
         );
         let err = crate::common::cli::text(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{err}\n{}", what());
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
-            .unwrap_or_else(|e| panic!("{e}\n{}", what()));
+        let v: serde_json::Value =
+            serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}\n{}", what()));
         let mut bad = Vec::new();
         nulls(&v, "--json", &mut bad);
         assert!(bad.is_empty(), "non-finite numbers at {bad:?}\n{}", what());

@@ -259,3 +259,28 @@ fn a_full_disk_and_a_file_for_a_folder_are_clear_errors() {
         );
     }
 }
+
+/// What recover cannot read is an error naming the file and why, with a failing status: a file
+/// that is not MCAP, and one cut before its first message.
+#[test]
+fn recover_refuses_what_it_cannot_read() {
+    let dir = TempDir::new("recover-refuses");
+    let not_mcap = dir.path().join("notes.mcap");
+    std::fs::write(&not_mcap, "not a run file\n").unwrap();
+    let whole = dir.path().join("whole.mcap");
+    seed_log(&whole, Compression::Zstd, 0.01, None);
+    let cut = dir.path().join("cut.mcap");
+    std::fs::write(&cut, &std::fs::read(&whole).unwrap()[..20]).unwrap();
+    for (file, why) in [
+        (&not_mcap, "not an MCAP file"),
+        (&cut, "nothing to recover"),
+    ] {
+        let out = kinetostat(dir.path(), &["recover", file.to_str().unwrap()]);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains(file.to_str().unwrap()) && err.contains(why),
+            "{err}"
+        );
+    }
+}
