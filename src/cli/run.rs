@@ -380,7 +380,7 @@ pub(super) fn run(cli: Cli) -> Result<(), Error> {
             eprintln!(
                 "kinetostat: {}: kept {} messages{} ({} complete chunks; {what}){}{} into {}{}",
                 file.display(),
-                s.messages,
+                r.kept(),
                 s.last_time
                     .map(|t| format!(" up to t = {t:.6} s"))
                     .unwrap_or_default(),

@@ -177,7 +177,13 @@ pub fn scan(bytes: &[u8], each: &mut dyn FnMut(Record<'_>) -> Result<()>) -> Res
             let whole = data_end.is_some();
             let data = &body[data_at.min(body.len())..data_end.unwrap_or(body.len())];
             let expected = le(body, 16, 8).filter(|_| whole);
-            let (decoded, short) = decode(&name, data, expected);
+            let (decoded, mut short) = decode(&name, data, expected);
+            // A whole chunk's records are checked against its CRC, where it has one (after a
+            // power cut a chunk can read back as zeros).
+            let crc = le(body, 24, 4).unwrap_or(0) as u32;
+            if whole && short.is_none() && crc != 0 && crc32fast::hash(&decoded) != crc {
+                short = Some("its records do not match its CRC".into());
+            }
             let mut each_counted = |r: Record<'_>| {
                 count(&r, &mut scan);
                 each(r)
@@ -225,10 +231,18 @@ pub fn scan(bytes: &[u8], each: &mut dyn FnMut(Record<'_>) -> Result<()>) -> Res
 /// What [`recover`] wrote.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recovered {
-    /// What was read from the damaged file (its message count is what the new file holds).
+    /// What was read from the damaged file.
     pub scan: Scan,
-    /// Messages left out because their channel was never declared in what could be read.
+    /// Messages read but left out because their channel was never declared in what could be
+    /// read.
     pub orphans: u64,
+}
+
+impl Recovered {
+    /// The messages the new file holds.
+    pub fn kept(&self) -> u64 {
+        self.scan.messages - self.orphans
+    }
 }
 
 /// Reads the run file `input` as far as it goes ([`scan`]) and writes everything read into
@@ -316,15 +330,18 @@ pub fn recover(input: &Path, output: &Path) -> Result<Recovered> {
                     .map_err(e)?;
             }
             // A channel whose schema was never read is left out, with its messages.
-            Record::Channel(c) => {
-                let _ = w.add_channel_with_id(
-                    c.id,
-                    c.schema_id,
-                    &c.topic,
-                    &c.message_encoding,
-                    &c.metadata,
-                );
-            }
+            Record::Channel(c) => match w.add_channel_with_id(
+                c.id,
+                c.schema_id,
+                &c.topic,
+                &c.message_encoding,
+                &c.metadata,
+            ) {
+                Err(mcap::McapError::UnknownSchema(..)) => {}
+                other => {
+                    other.map_err(e)?;
+                }
+            },
             Record::Message { header, data } => match w.write_to_known_channel(&header, &data) {
                 Err(mcap::McapError::UnknownChannel(..)) => orphans += 1,
                 other => other.map_err(e)?,

@@ -6,7 +6,7 @@ use kinetostat::Error;
 use kinetostat::drive::motion::TimeFunction;
 use kinetostat::drive::scenario::{Drive, Scenario};
 use kinetostat::model::{JointKind, Model};
-use kinetostat::reference::forward::{ATOL, ForwardReference, ForwardState, RTOL};
+use kinetostat::reference::forward::{ATOL, ForwardReference, ForwardState, H_MAX, RTOL};
 use nalgebra::Vector3;
 
 const G: f64 = 9.81;
@@ -174,8 +174,8 @@ fn double_scenario(model: &Model, dt: f64, duration: f64) -> Scenario {
     sc
 }
 
-/// The error control: the same motion integrated between the instants of dt = 20 ms (steps
-/// of up to 20 ms would be allowed; the control takes what the tolerances do) and of
+/// The error control: the same motion integrated between the instants of dt = 20 ms (in
+/// steps of up to H_MAX, the joints having limits, as long as the tolerances allow) and of
 /// dt = 0.25 ms agrees to the accumulated local errors. Each step's local error is within
 /// ATOL + RTOL |y| (~5e-10 for these angles and rates of a few rad/s); over the steps of 1 s,
 /// growing at most a few times in the double pendulum's swing, that is below 1e-9 a step.
@@ -203,9 +203,11 @@ fn the_error_control_holds_the_motion() {
         "{diff:e} rad over {} steps",
         i.steps
     );
+    // The pendulum's joints have limits: steps of at most H_MAX (1 ms, stretched by up to 1 %
+    // to land on an instant), and the control takes about that where the tolerances allow.
     assert!(
-        i.largest > 1e-3,
-        "the control lengthens the steps where it may: {i:?}"
+        i.largest <= 1.01 * H_MAX && i.largest >= 0.5 * H_MAX,
+        "{i:?}"
     );
     assert_eq!((RTOL, ATOL), (1e-10, 1e-10));
 }

@@ -15,6 +15,9 @@
 //!   rounding). A law by pieces is left out: at its knot the acceleration jumps, the run takes
 //!   the branch the law gives at that instant and the reference its finite differences across
 //!   the knot (5.8e-2 of the load apart on the first case this generator found);
+//! * free joints, no stop touched: the simulated motion converges to the reference's at first
+//!   order (halving dt divides the largest position deviation by at least 1.5; one eligible
+//!   case in five);
 //! * every movable joint passive, no load: the energy T + V at the report times never exceeds
 //!   its start by more than the first-order integration's O(dt) wobble (the URDF's damping
 //!   and the stops only take energy out).
@@ -454,6 +457,8 @@ struct Tally {
     reference_lost: usize,
     links: usize,
     by_cli: usize,
+    /// Free runs checked for first-order convergence to their reference.
+    converging: usize,
     /// Each kind of error met (its message with the numbers left out), and how often.
     errors: std::collections::BTreeMap<String, usize>,
 }
@@ -564,6 +569,42 @@ fn case(seed: u64, dir: &std::path::Path, tally: &mut Tally) {
             }
         }
     }
+    // A free run converges to its reference at first order: one eligible case in five is run
+    // again at dt / 2 (no stop touched, no reference lost, deviations above rounding).
+    let stopped = json["sizing"]["joints"].as_array().is_some_and(|js| {
+        js.iter()
+            .any(|j| j["stop_impulse"].as_f64().unwrap_or(0.0) > 0.0)
+    });
+    if d.free > 0 && !stopped && report.reference_lost.is_none() && rng.chance(0.2) {
+        let worst = |r: &kinetostat::output::report::RunReport| {
+            r.max_error
+                .as_ref()
+                .map(|es| es.iter().filter_map(|e| e.position).fold(0.0f64, f64::max))
+                .unwrap_or(0.0)
+        };
+        let mut half = sc.clone();
+        half.dt = sc.dt / 2.0;
+        let again = kinetostat::run::simulate(model.clone(), half, &[]);
+        if let Ok(r2) = again {
+            let twice_stopped = serde_json::to_value(&r2).unwrap()["sizing"]["joints"]
+                .as_array()
+                .is_some_and(|js| {
+                    js.iter()
+                        .any(|j| j["stop_impulse"].as_f64().unwrap_or(0.0) > 0.0)
+                });
+            let (e1, e2) = (worst(&report), worst(&r2));
+            if !twice_stopped && r2.reference_lost.is_none() && e1 > 1e-9 {
+                tally.converging += 1;
+                // First order halves the deviation; 1.5 leaves room for a case whose
+                // deviation is not yet in its asymptotic range.
+                assert!(
+                    e1 / e2 >= 1.5,
+                    "the free motion does not converge to its reference: {e1:e} rad or m at dt, {e2:e} at dt / 2\n{}",
+                    what()
+                );
+            }
+        }
+    }
     if movable > 0 && d.free == movable && d.loads == 0 && d.actuators == 0 {
         tally.all_passive += 1;
         let energy = |t: &kinetostat::output::report::TimeReport| {
@@ -637,6 +678,7 @@ fn random_legal_scenarios_end_finite_or_in_a_clear_error() {
         t.reference_lost += x.reference_lost;
         t.links += x.links;
         t.by_cli += x.by_cli;
+        t.converging += x.converging;
         for (k, n) in x.errors {
             *t.errors.entry(k).or_default() += n;
         }

@@ -172,7 +172,7 @@ fn a_killed_run_is_recovered() {
             let fixed = dir.path().join(format!("fixed_{name}_{k}.mcap"));
             let r = kinetostat::output::recover::recover(&cut, &fixed).expect("recovered");
             let got = messages(&std::fs::read(&fixed).unwrap());
-            assert_eq!(got.len() as u64, r.scan.messages, "{what}");
+            assert_eq!(got.len() as u64, r.kept(), "{what}");
             if k == 0 {
                 // The command line says the same, and the file it writes holds the same.
                 let by_cli = dir.path().join(format!("cli_{name}.mcap"));

@@ -323,11 +323,11 @@ struct Refit {
     bounds: SceneBounds,
 }
 
-/// The file and the message builders; lives on the writer thread once the file is set up.
 /// The longest span of logged time (s) one chunk of a run file holds (a chunk also ends at
 /// 1 MiB of records, whichever comes first).
 const CHUNK_SPAN: f64 = 0.5;
 
+/// The file and the message builders; lives on the writer thread once the file is set up.
 struct LogWriter {
     /// The layout to frame again at the end, for a run with free joints.
     refit: Option<Refit>,

@@ -155,11 +155,23 @@ impl ForwardReference {
     /// Returns the trial's end.
     fn controlled(&mut self, model: &Model, t_end: f64) -> Result<f64> {
         let remaining = t_end - self.t;
+        // Bounds are checked at step ends: with any, no step is longer than H_MAX, so that a
+        // coordinate cannot cross a bound and come back unseen within one.
+        if self
+            .coords
+            .iter()
+            .any(|c| c.lower.value.is_finite() || c.upper.value.is_finite())
+        {
+            self.h_next = self.h_next.min(H_MAX);
+        }
         let mut h = self.h_next.min(remaining);
         if remaining <= 1.01 * h {
             h = remaining;
         }
         loop {
+            if self.stats.attempts > self.budget {
+                return Err(self.too_stiff(h));
+            }
             let end = if h >= remaining { t_end } else { self.t + h };
             let err = self.attempt(model, end)?;
             self.stats.attempts += 1;
@@ -169,9 +181,15 @@ impl ForwardReference {
                 } else {
                     (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
                 };
-                // A step cut short by the grid keeps the proposal it had.
+                // A step cut short by the grid keeps the proposal it had, unless its own error
+                // estimate asks for less.
                 self.h_next = if end == t_end && h < self.h_next {
-                    self.h_next.max(h * grow)
+                    let asked = if err == 0.0 {
+                        f64::INFINITY
+                    } else {
+                        h * 0.9 * err.powf(-0.2)
+                    };
+                    self.h_next.min(asked).max(h * grow)
                 } else {
                     h * grow
                 };
@@ -187,14 +205,19 @@ impl ForwardReference {
                 0.1
             };
             if h <= MIN_STEP_FRACTION * self.dt || self.stats.attempts > self.budget {
-                return Err(Error::Diverged {
-                    step: self.dy.step,
-                    time: self.t,
-                    message: format!(
-                        "the forward-dynamics reference (Dormand–Prince 5(4), no rapier) cannot keep its error within its tolerance (relative {RTOL:e}, absolute {ATOL:e}) with steps of {h:.3e} s or more: the free joints' dynamics are too stiff for an explicit integrator here (such as joint damping far beyond what a light link's inertia can follow); the simulation's own integration is not affected"
-                    ),
-                });
+                return Err(self.too_stiff(h));
             }
+        }
+    }
+
+    /// The error of a dynamics the reference cannot follow with steps of `h` or more.
+    fn too_stiff(&self, h: f64) -> Error {
+        Error::Diverged {
+            step: self.dy.step,
+            time: self.t,
+            message: format!(
+                "the forward-dynamics reference (Dormand–Prince 5(4), no rapier) cannot keep its error within its tolerance (relative {RTOL:e}, absolute {ATOL:e}) with steps of {h:.3e} s or more: the free joints' dynamics are too stiff for an explicit integrator here (such as joint damping far beyond what a light link's inertia can follow); the simulation's own integration is not affected"
+            ),
         }
     }
 
@@ -238,7 +261,13 @@ impl ForwardReference {
                 if mid <= lo || mid >= hi {
                     break;
                 }
-                self.attempt(model, mid)?;
+                let err = self.attempt(model, mid)?;
+                self.stats.attempts += 1;
+                // A shorter step than an accepted one is within the tolerances; one whose
+                // stages left the finite numbers holds no trial: keep the last one.
+                if !err.is_finite() {
+                    break;
+                }
                 if self.trial_has_event() {
                     hi = mid;
                     self.keep_trial();
@@ -251,6 +280,7 @@ impl ForwardReference {
             std::mem::swap(&mut self.acc, &mut self.accb);
             std::mem::swap(&mut self.lam, &mut self.lamb);
             std::mem::swap(&mut self.tol, &mut self.tolb);
+            self.stats.smallest = self.stats.smallest.min(hi - self.t);
             self.t = hi;
             self.apply_events(model)?;
         }

@@ -49,7 +49,9 @@
 //! estimated by the embedded fourth-order solution and held, in the root mean square over the
 //! coordinates' positions and velocities, within [`ATOL`] + [`RTOL`] |y| (both 1e-10); a step
 //! beyond it is shortened, and the next one's length follows from the estimate (the standard
-//! controller, 0.9 err^(−1/5), within 0.2× and 5×). The first step tried is min(dt, [`H_MAX`]).
+//! controller, 0.9 err^(−1/5), within 0.2× and 5×). The first step tried is min(dt, [`H_MAX`]),
+//! and where a coordinate has a bound no step is longer than [`H_MAX`] (bounds are checked
+//! at step ends: see "Joint stops").
 //! The fifth-order solution is kept (local extrapolation) and its last stage is the next
 //! step's first. The prescribed joints, efforts and loads are evaluated from their laws at every
 //! stage time. Stiff damping on light links limits the step to the method's stability (about
@@ -111,7 +113,8 @@ use nalgebra::{Matrix3, Vector3};
 type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
 
-/// The longest Runge–Kutta step (s), and the first one tried.
+/// The first Runge–Kutta step tried (s), and the longest where a free coordinate has a
+/// `<limit>` (bounds are checked at step ends).
 pub const H_MAX: f64 = 1e-3;
 /// The integration's tolerances on each coordinate's local error per step: relative to its
 /// position and velocity, and absolute (rad or m, rad/s or m/s).
