@@ -284,3 +284,40 @@ fn recover_refuses_what_it_cannot_read() {
         );
     }
 }
+
+/// A disk that fills mid-run, as the file-size limit of `ulimit -f` makes one (writes past it
+/// fail with EFBIG, SIGXFSZ ignored, as ENOSPC fails them on a full disk): the run stops with a
+/// clear error naming the file and the system's reason, status 1, and what was written before
+/// the error is recovered: every message up to a time inside the run.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_disk_that_fills_mid_run_leaves_a_recoverable_file() {
+    let dir = TempDir::new("disk-fills");
+    let log = dir.path().join("run.mcap");
+    let script = format!(
+        "trap '' XFSZ; ulimit -f 1000; exec '{}' simulate --duration 30 --out '{}' --quiet",
+        env!("CARGO_BIN_EXE_kinetostat"),
+        log.display()
+    );
+    let out = std::process::Command::new("sh")
+        .args(["-c", &script])
+        .current_dir(dir.path())
+        .output()
+        .expect("sh");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(log.to_str().unwrap())
+            && err.contains("cannot write the run log")
+            && err.contains("os error 27"),
+        "{err}"
+    );
+    let fixed = dir.path().join("fixed.mcap");
+    let r = kinetostat::output::recover::recover(&log, &fixed).expect("recovered");
+    let last = r.scan.last_time.expect("messages");
+    assert!(r.kept() > 1000 && last > 0.1 && last < 30.0, "{r:?}");
+    assert_eq!(
+        messages(&std::fs::read(&fixed).unwrap()).len() as u64,
+        r.kept()
+    );
+}
