@@ -1,6 +1,7 @@
 //! Random *legal* robots and scenarios (issue 23, point 3): trees of 2 to 30 links mixing
 //! revolute, continuous, prismatic and fixed joints (random axes and frames, box inertias from
-//! light to heavy, limits, damping, mimic couplings), and scenarios on them (smooth, piecewise
+//! light to heavy, limits, damping and friction, mimic couplings, ROS simple transmissions),
+//! and scenarios on them (smooth, piecewise
 //! and polynomial laws, CSV tables, efforts, passive joints, inline actuators on free and
 //! prescribed joints, loads in world and link axes, several report times), written as the
 //! URDF and TOML files a user would write and read back as they are.
@@ -90,6 +91,8 @@ struct JointSpec {
     limit: Option<(f64, f64)>,
     mimic: bool,
     child: String,
+    /// Its `<transmission>`'s reduction, where the URDF gives one.
+    reduction: Option<f64>,
 }
 
 /// A random tree of `n` links: its URDF and its joints.
@@ -188,7 +191,16 @@ fn robot(rng: &mut Rng, n: usize) -> (String, Vec<JointSpec>) {
                 }
             }
             if rng.chance(0.4) {
-                let _ = write!(body, "<dynamics damping=\"{}\"/>", rng.log(1e-3, 2.0));
+                let friction = if rng.chance(0.3) {
+                    format!(" friction=\"{}\"", rng.log(1e-3, 0.5))
+                } else {
+                    String::new()
+                };
+                let _ = write!(
+                    body,
+                    "<dynamics damping=\"{}\"{friction}/>",
+                    rng.log(1e-3, 2.0)
+                );
             }
         }
         if let Some(m) = mimic_tag {
@@ -202,12 +214,23 @@ fn robot(rng: &mut Rng, n: usize) -> (String, Vec<JointSpec>) {
             Kind::Fixed => "fixed",
         };
         let _ = writeln!(u, "  <joint name=\"{name}\" type=\"{t}\">{body}</joint>");
+        // A ROS simple transmission on some moving joints: its reduction is the ratio of an
+        // actuator that gives none.
+        let reduction = (kind != Kind::Fixed && kind != Kind::Prismatic && rng.chance(0.15))
+            .then(|| rng.range(5.0, 150.0) * if rng.chance(0.2) { -1.0 } else { 1.0 });
+        if let Some(r) = reduction {
+            let _ = writeln!(
+                u,
+                "  <transmission name=\"{name}_trans\"><type>transmission_interface/SimpleTransmission</type><joint name=\"{name}\"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint><actuator name=\"{name}_motor\"><mechanicalReduction>{r}</mechanicalReduction></actuator></transmission>"
+            );
+        }
         joints.push(JointSpec {
             name,
             kind,
             limit,
             mimic,
             child: format!("l{i}"),
+            reduction,
         });
     }
     u.push_str("</robot>\n");
@@ -265,7 +288,8 @@ fn scenario(
             _ => rng.chance(0.5),
         };
         let _ = writeln!(s, "[joints.{}]", j.name);
-        let geared = j.kind != Kind::Prismatic && rng.chance(0.12);
+        let geared =
+            j.kind != Kind::Prismatic && rng.chance(if j.reduction.is_some() { 0.6 } else { 0.12 });
         if free {
             d.free += 1;
             let q0 = mid + rng.range(-0.5, 0.5) * amp;
@@ -334,11 +358,15 @@ fn scenario(
         }
         if geared {
             d.actuators += 1;
+            // The transmission's reduction where the URDF has one (mostly), else a ratio.
+            let ratio = match j.reduction {
+                Some(_) if rng.chance(0.7) => String::new(),
+                _ => format!("ratio = {}\n", rng.range(5.0, 120.0)),
+            };
             let _ = writeln!(
                 s,
-                "[joints.{}.actuator]\nratio = {}\nrotor_inertia = {}\nrated_torque = {}\npeak_torque = {}\nno_load_speed = {}\nmax_speed = {}\nkt = {}\nresistance = {}",
+                "[joints.{}.actuator]\n{ratio}rotor_inertia = {}\nrated_torque = {}\npeak_torque = {}\nno_load_speed = {}\nmax_speed = {}\nkt = {}\nresistance = {}",
                 j.name,
-                rng.range(5.0, 120.0),
                 rng.log(1e-6, 1e-4),
                 rng.range(0.05, 2.0),
                 rng.range(2.0, 6.0),
