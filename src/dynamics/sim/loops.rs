@@ -31,13 +31,13 @@ impl Simulation {
             .multibody_joints
             .get_multibody_mut(self.multibody)
             .expect("multibody");
-        let mut disp = vec![0.0; mb.ndofs()];
-        for &j in &loops.dependent {
-            if let Some(k) = self.dof[j] {
-                disp[k] = q[j] - self.curr.q[j];
-            }
-        }
-        mb.apply_displacements(&disp);
+        mb.apply_displacements(&displacement(
+            mb.ndofs(),
+            &self.dof,
+            &loops.dependent,
+            &q,
+            &self.curr.q,
+        ));
         mb.forward_kinematics(&self.bodies, false);
         mb.update_rigid_bodies(&mut self.bodies, true);
         let mut curr = std::mem::take(&mut self.curr);
@@ -194,13 +194,13 @@ impl Simulation {
             .expect("multibody");
         // Every free joint: the mass metric moves those beside the loops too (an impulse on the
         // loop pushes what carries it).
-        let mut disp = vec![0.0; mb.ndofs()];
-        for &j in &loops.free_joints {
-            if let Some(k) = self.dof[j] {
-                disp[k] = q[j] - self.curr.q[j];
-            }
-        }
-        mb.apply_displacements(&disp);
+        mb.apply_displacements(&displacement(
+            mb.ndofs(),
+            &self.dof,
+            &loops.free_joints,
+            &q,
+            &self.curr.q,
+        ));
         {
             let mut v = mb.generalized_velocity_mut();
             for &j in &loops.free_joints {
@@ -216,4 +216,22 @@ impl Simulation {
         self.curr = curr;
         Ok(())
     }
+}
+
+/// The generalized displacement (one entry per rapier dof) that takes `joints` from their
+/// positions in `from` to those in `to` (indexed by joint), the other dofs held.
+fn displacement(
+    ndofs: usize,
+    dof: &[Option<usize>],
+    joints: &[usize],
+    to: &[f64],
+    from: &[f64],
+) -> Vec<f64> {
+    let mut disp = vec![0.0; ndofs];
+    for &j in joints {
+        if let Some(k) = dof[j] {
+            disp[k] = to[j] - from[j];
+        }
+    }
+    disp
 }
